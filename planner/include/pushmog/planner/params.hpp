@@ -1,0 +1,67 @@
+// Every tunable number of the planner, with its default. All of them are request parameters.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "pushmog/planner/gripper.hpp"
+
+namespace pushmog::planner {
+
+enum class Linkage {
+  // Cluster distance = largest centroid distance between members; with a cut height h every
+  // cluster's centroid diameter is at most h.
+  complete,
+  // Cluster distance = smallest centroid distance; clusters are the components of the
+  // "centroids within h" graph (chains), then split to fit the gripper.
+  single,
+};
+
+struct ClusteringParams {
+  Linkage linkage = Linkage::complete;
+  double cut_height = 0.1;      // metres between centroids
+  int split_angles = 180;       // split lines scanned over the half-turn
+};
+
+struct PushParams {
+  double approach = 0.005;          // pads' leading faces start this far behind the contact (m)
+  double clearance = 0.002;         // a pushed object stops this far short of contact (m)
+  double min_push = 0.001;          // shorter pushes are not worth a motion (m)
+  double centroid_margin = 0.002;   // centroid at least this far inside the pads' gap (m)
+  double contact_tolerance = 1e-7;  // both pads touch when first contacts differ by less (m)
+  double max_direction_offset = 0.2618;  // largest deviation from the line to the target (rad)
+  int direction_steps = 3;          // offsets tried on each side of the direct line
+};
+
+struct GraspParams {
+  int grid_x = 7;                // candidate grid over the targets' bounding box
+  int grid_y = 10;
+  int angles = 7;                // jaw axes evenly spaced in [0, pi)
+  double pad_clearance = 0.008;  // open this far beyond the targets' extent on each side (m)
+  double position_error = 0.003;   // robustness: uniform pose error per object (m, each axis)
+  double angle_error = 0.0872665;  // robustness: uniform yaw error per object (rad)
+  int robustness_samples = 8;
+  double squeeze_tolerance = 0.0005;  // objects within this of the clamping chain are clamped (m)
+};
+
+enum class Policy { sog, mog, push_mog };
+
+std::string_view to_string(Policy policy);
+std::optional<Policy> policy_from_string(std::string_view name);
+std::string_view to_string(Linkage linkage);
+std::optional<Linkage> linkage_from_string(std::string_view name);
+
+struct PlanOptions {
+  Policy policy = Policy::push_mog;
+  Gripper gripper;
+  ClusteringParams clustering;
+  PushParams push;
+  GraspParams grasp;
+  std::uint64_t seed = 0;  // seeds the robustness samples; same seed, same plan
+  // Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+}  // namespace pushmog::planner

@@ -1,0 +1,217 @@
+#include "pushmog/planner/policy.hpp"
+
+#include <algorithm>
+#include <array>
+#include <numeric>
+
+#include "pushmog/planner/clustering.hpp"
+#include "pushmog/planner/fork_push.hpp"
+#include "pushmog/planner/grasp_planner.hpp"
+#include "pushmog/planner/world.hpp"
+
+namespace pushmog::planner {
+
+namespace {
+
+struct Planner {
+  const PlanOptions& options;
+  World world;
+  std::vector<double> d_star;
+  Plan plan;
+
+  void emit_grasp(GraspStep grasp, int cluster) {
+    grasp.cluster = cluster;
+    for (int id : grasp.objects) world.remove(id);
+    plan.steps.emplace_back(std::move(grasp));
+  }
+
+  // A grasp for one object that no candidate could take cleanly: across its narrowest width,
+  // reported infeasible so that callers see it rather than a silent gap in the plan.
+  GraspStep infeasible_grasp(int id) const {
+    const ConvexPolygon& p = world.polygon(id);
+    const Width w = minimum_width(p);
+    GraspStep g;
+    g.objects = {id};
+    g.center = p.centroid();
+    g.jaw_axis = normalize_axis(angle_of(w.normal));
+    g.jaw_opening = std::min(options.gripper.max_opening, w.width + 2.0 * options.grasp.pad_clearance);
+    g.feasible = false;
+    return g;
+  }
+
+  // The grasp that lifts the most of `objects` where they now lie. Small sets try every
+  // subset, largest first (a grasp must lift exactly its subset, so these searches prune
+  // hard and stop at the first fully robust candidate); larger ones search for the most at
+  // once. An object that no grasp takes with others gets a wider search alone, and failing
+  // that, an infeasible grasp.
+  GraspStep best_grasp(const std::vector<int>& objects) const {
+    constexpr std::size_t kSubsetLimit = 4;
+    auto search = [&](std::span<const int> allowed, GraspGoal goal, const GraspParams& params) {
+      return plan_grasp(world, {allowed, d_star, goal}, options.gripper, params, options.seed);
+    };
+    if (objects.size() > kSubsetLimit) {
+      if (auto g = search(objects, GraspGoal::most, options.grasp); g && g->expected_count > 1) return *g;
+    } else {
+      for (std::size_t k = objects.size(); k >= 2; --k) {
+        std::optional<GraspStep> best;
+        std::vector<bool> pick(objects.size(), false);
+        std::fill(pick.begin(), pick.begin() + static_cast<std::ptrdiff_t>(k), true);
+        do {
+          std::vector<int> subset;
+          for (std::size_t i = 0; i < objects.size(); ++i)
+            if (pick[i]) subset.push_back(objects[i]);
+          auto g = search(subset, GraspGoal::all, options.grasp);
+          if (g && (!best || g->robustness > best->robustness)) best = std::move(g);
+        } while ((!best || best->robustness < 1.0) && std::prev_permutation(pick.begin(), pick.end()));
+        if (best) return *best;
+      }
+    }
+    GraspParams wide = options.grasp;
+    wide.angles = std::max(wide.angles, 36);
+    wide.grid_x = std::max(wide.grid_x, 9);
+    wide.grid_y = std::max(wide.grid_y, 9);
+    for (const GraspParams* params : std::array<const GraspParams*, 2>{&options.grasp, &wide}) {
+      for (int id : objects) {
+        const int single[] = {id};
+        if (auto g = search(single, GraspGoal::all, *params)) return *g;
+      }
+    }
+    return infeasible_grasp(objects.front());
+  }
+
+  void grasp_all(std::vector<int> objects, int cluster) {
+    while (!objects.empty()) {
+      GraspStep g = best_grasp(objects);
+      std::erase_if(objects, [&](int id) { return std::binary_search(g.objects.begin(), g.objects.end(), id); });
+      emit_grasp(std::move(g), cluster);
+    }
+  }
+
+  // Alg. 3 with the grasp in the loop: objects are fork-pushed toward the central one nearest
+  // first, and a push is kept only when the objects gathered so far, at their predicted poses,
+  // can then be lifted in one grasp; otherwise it is undone and the object is grasped apart.
+  void push_and_grasp(const std::vector<int>& members, int cluster) {
+    Vec2 mean;
+    for (int id : members) mean += world.polygon(id).centroid();
+    mean = mean / static_cast<double>(members.size());
+    auto distance_to = [&](Vec2 p) {
+      return [this, p](int a, int b) {
+        const double da = norm(world.polygon(a).centroid() - p), db = norm(world.polygon(b).centroid() - p);
+        return da != db ? da < db : a < b;
+      };
+    };
+    const int centre = *std::min_element(members.begin(), members.end(), distance_to(mean));
+    const Vec2 target = world.polygon(centre).centroid();
+    std::vector<int> pending;
+    std::copy_if(members.begin(), members.end(), std::back_inserter(pending), [&](int id) { return id != centre; });
+    std::sort(pending.begin(), pending.end(), distance_to(target));
+
+    std::vector<int> group{centre};
+    std::optional<GraspStep> group_grasp;
+    for (bool progressed = true; progressed;) {
+      progressed = false;
+      for (auto it = pending.begin(); it != pending.end(); ++it) {
+        const int id = *it;
+        const PushResult push = plan_fork_push(world, id, target, group, options.gripper, options.push);
+        if (push.outcome == PushOutcome::blocked) continue;
+        const Vec2 moved = push.step ? push.step->object_pose_after.position - world.polygon(id).centroid() : Vec2{};
+        world.translate(id, moved);
+        std::vector<int> candidate = group;
+        candidate.push_back(id);
+        auto grasp = plan_grasp(world, {candidate, d_star, GraspGoal::all}, options.gripper, options.grasp,
+                                options.seed);
+        if (!grasp) {
+          world.translate(id, -moved);
+          continue;
+        }
+        if (push.step) {
+          PushStep step = *push.step;
+          step.cluster = cluster;
+          plan.steps.emplace_back(step);
+        }
+        group = std::move(candidate);
+        group_grasp = std::move(grasp);
+        pending.erase(it);
+        progressed = true;
+        break;
+      }
+    }
+    if (group_grasp) {
+      emit_grasp(std::move(*group_grasp), cluster);
+    } else {
+      pending.push_back(centre);
+    }
+    std::sort(pending.begin(), pending.end());
+    grasp_all(std::move(pending), cluster);
+  }
+};
+
+std::vector<std::vector<int>> clusters_for(const Scene& scene, const PlanOptions& options,
+                                           std::span<const double> d_star) {
+  std::vector<std::vector<int>> clusters;
+  if (options.policy == Policy::sog) {
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) clusters.push_back({static_cast<int>(i)});
+    return clusters;
+  }
+  clusters = cluster_objects(scene, d_star, options.clustering, options.gripper.max_opening);
+  // Bigger clusters first: each trip that takes several objects also clears room for the
+  // pushes that follow. The sort is stable, so ties keep the clustering's order.
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
+}  // namespace
+
+Plan make_plan(const Scene& scene, const PlanOptions& options) {
+  options.validate();
+  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}};
+  p.plan.policy = options.policy;
+  const auto clusters = clusters_for(scene, options, p.d_star);
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    const int id = static_cast<int>(k);
+    Cluster cluster{id, clusters[k], 0.0};
+    for (int o : cluster.objects) cluster.grasp_diameter += p.d_star[static_cast<std::size_t>(o)];
+    p.plan.clusters.push_back(cluster);
+    if (options.policy == Policy::push_mog && cluster.objects.size() > 1) {
+      p.push_and_grasp(cluster.objects, id);
+    } else {
+      p.grasp_all(cluster.objects, id);
+    }
+  }
+  PlanMetrics& m = p.plan.metrics;
+  m.clusters = static_cast<int>(p.plan.clusters.size());
+  int lifted = 0;
+  for (const Step& step : p.plan.steps) {
+    if (std::holds_alternative<PushStep>(step)) {
+      ++m.pushes;
+    } else {
+      const auto& g = std::get<GraspStep>(step);
+      ++m.trips;
+      lifted += g.expected_count;
+      if (!g.feasible) ++m.infeasible_grasps;
+    }
+  }
+  m.expected_opt = m.trips > 0 ? static_cast<double>(lifted) / m.trips : 0.0;
+  return std::move(p.plan);
+}
+
+PredictedScenes predict_scenes(const Scene& scene, const Plan& plan) {
+  PredictedScenes out;
+  std::vector<Pose> poses;
+  poses.reserve(scene.objects.size());
+  for (const Object& o : scene.objects) poses.push_back({o.polygon.centroid(), 0.0});
+  std::vector<bool> removed(scene.objects.size(), false);
+  for (const Step& step : plan.steps) {
+    if (const auto* push = std::get_if<PushStep>(&step)) {
+      poses[static_cast<std::size_t>(push->object)] = push->object_pose_after;
+    } else {
+      for (int id : std::get<GraspStep>(step).objects) removed[static_cast<std::size_t>(id)] = true;
+    }
+    out.poses.push_back(poses);
+    out.removed.push_back(removed);
+  }
+  return out;
+}
+
+}  // namespace pushmog::planner

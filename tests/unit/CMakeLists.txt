@@ -1,0 +1,8 @@
+pushmog_unit_test(geometry_test geometry_test.cpp)
+pushmog_unit_test(geometry_exact_test geometry_exact_test.cpp)
+target_link_libraries(geometry_exact_test PRIVATE pushmog_geometry_exact)
+pushmog_unit_test(clustering_test clustering_test.cpp)
+pushmog_unit_test(fork_push_test fork_push_test.cpp)
+pushmog_unit_test(grasp_test grasp_test.cpp)
+pushmog_unit_test(policy_test policy_test.cpp)
+pushmog_unit_test(planner_property_test planner_property_test.cpp)

@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "pushmog/planner/clustering.hpp"
+#include "pushmog/planner/grasp_planner.hpp"
+#include "pushmog/planner/squeeze.hpp"
+#include "scene_builders.hpp"
+
+using namespace pushmog::planner;
+using pushmog::testing::scene_of;
+using pushmog::testing::square;
+
+TEST(Squeeze, ObjectsInARowAreClampedTogether) {
+  const Gripper g;
+  const JawPose pose{{0.2, 0.2}, 0.0, 0.085};
+  const std::vector<ConvexPolygon> objs{ConvexPolygon::rectangle({0.18, 0.2}, 0.0, 0.015, 0.015),
+                                        ConvexPolygon::rectangle({0.215, 0.2}, 0.0, 0.01, 0.01)};
+  const SqueezeResult r = squeeze(g, pose, objs, 0.0005);
+  EXPECT_EQ(r.clamped, (std::vector<int>{0, 1}));
+  EXPECT_NEAR(r.closed_width, 0.05, 1e-12);  // 30 mm + 20 mm, the gap between them closed
+}
+
+TEST(Squeeze, SideBySideOnlyTheWiderIsClamped) {
+  const Gripper g;
+  const JawPose pose{{0.2, 0.2}, 0.0, 0.085};
+  // Across the closing axis, one above the other, 30 mm and 20 mm wide along it.
+  const std::vector<ConvexPolygon> objs{ConvexPolygon::rectangle({0.2, 0.205}, 0.0, 0.015, 0.005),
+                                        ConvexPolygon::rectangle({0.2, 0.195}, 0.0, 0.01, 0.004)};
+  const SqueezeResult r = squeeze(g, pose, objs, 0.0005);
+  EXPECT_EQ(r.clamped, (std::vector<int>{0}));
+  EXPECT_NEAR(r.closed_width, 0.03, 1e-12);
+}
+
+TEST(Squeeze, NothingBetweenThePadsClampsNothing) {
+  const Gripper g;
+  const JawPose pose{{0.2, 0.2}, 0.0, 0.085};
+  const std::vector<ConvexPolygon> objs{ConvexPolygon::rectangle({0.2, 0.26}, 0.0, 0.01, 0.01)};
+  const SqueezeResult r = squeeze(g, pose, objs, 0.0005);
+  EXPECT_TRUE(r.clamped.empty());
+  EXPECT_EQ(r.closed_width, 0.0);
+}
+
+TEST(Grasp, SingleSquareIsTakenAcrossAFace) {
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03)});
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int allowed[] = {0};
+  const auto g = plan_grasp(world, {allowed, d, GraspGoal::all}, Gripper{}, GraspParams{}, 1);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_EQ(g->objects, (std::vector<int>{0}));
+  EXPECT_EQ(g->expected_count, 1);
+  EXPECT_EQ(g->robustness, 1.0);
+  EXPECT_NEAR(std::fmod(g->jaw_axis, std::numbers::pi / 2), 0.0, 1e-9);
+  EXPECT_NEAR(norm(g->center - Vec2{0.2, 0.2}), 0.0, 1e-9);
+  EXPECT_NEAR(g->closed_width, 0.03, 1e-9);
+  EXPECT_NEAR(g->jaw_opening, 0.03 + 2 * 0.008, 1e-9);
+}
+
+TEST(Grasp, TwoAdjacentObjectsAreTakenInOneGraspAlongTheirLine) {
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.232, 0.2}, 0.03)});
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int allowed[] = {0, 1};
+  const auto g = plan_grasp(world, {allowed, d, GraspGoal::all}, Gripper{}, GraspParams{}, 1);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_EQ(g->expected_count, 2);
+  EXPECT_NEAR(g->jaw_axis, 0.0, 1e-9);
+  EXPECT_NEAR(g->closed_width, 0.06, 1e-9);
+}
+
+TEST(Grasp, TooMuchForTheStrokeIsNotOneGrasp) {
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.232, 0.2}, 0.03),
+                            square("c", {0.264, 0.2}, 0.03)});
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int allowed[] = {0, 1, 2};
+  EXPECT_FALSE(plan_grasp(world, {allowed, d, GraspGoal::all}, Gripper{}, GraspParams{}, 1).has_value());
+  const auto most = plan_grasp(world, {allowed, d, GraspGoal::most}, Gripper{}, GraspParams{}, 1);
+  ASSERT_TRUE(most.has_value());
+  EXPECT_EQ(most->expected_count, 2);
+}
+
+TEST(Grasp, PadOnANeighbourFailsTheFilter) {
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.24, 0.2}, 0.03)});
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int only_a[] = {0};
+  // Closing along x at full stroke: the +x pad lands on b.
+  EXPECT_FALSE(check_grasp(world, {{0.2, 0.2}, 0.0, 0.085}, only_a, d, Gripper{}, GraspParams{}).has_value());
+  // Along y it clears b.
+  const auto ok = check_grasp(world, {{0.2, 0.2}, std::numbers::pi / 2, 0.046}, only_a, d, Gripper{}, GraspParams{});
+  ASSERT_TRUE(ok.has_value());
+  EXPECT_EQ(ok->targets, (std::vector<int>{0}));
+  // An object that is not allowed between the pads fails the filter too.
+  EXPECT_FALSE(check_grasp(world, {{0.22, 0.2}, 0.0, 0.085}, only_a, d, Gripper{}, GraspParams{}).has_value());
+}
+
+namespace {
+
+// A 30 mm square with a neighbour on each side whose near face is `gap` beyond the outer face
+// of the pads of the tightest grasp across a face (15 mm + pad_clearance + pad thickness).
+Scene boxed_in(double gap) {
+  const double face = 0.015 + 0.008 + 0.008 + gap + 0.015;
+  return scene_of({square("a", {0.2, 0.2}, 0.03), square("e", {0.2 + face, 0.2}, 0.03),
+                   square("w", {0.2 - face, 0.2}, 0.03), square("n", {0.2, 0.2 + face}, 0.03),
+                   square("s", {0.2, 0.2 - face}, 0.03)});
+}
+
+double robustness_of_best(const Scene& s) {
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int only_a[] = {0};
+  GraspParams params;
+  params.robustness_samples = 64;
+  const auto g = plan_grasp(world, {only_a, d, GraspGoal::all}, Gripper{}, params, 5);
+  return g ? g->robustness : -1.0;
+}
+
+}  // namespace
+
+TEST(Grasp, RobustnessDropsWhenPoseErrorsCouldPutAPadOnANeighbour) {
+  EXPECT_EQ(robustness_of_best(boxed_in(0.010)), 1.0);
+  const double tight = robustness_of_best(boxed_in(0.0015));
+  EXPECT_GT(tight, 0.0);
+  EXPECT_LT(tight, 1.0);
+}
+
+TEST(Grasp, SameSeedSameGrasp) {
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.233, 0.205}, 0.025)});
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int allowed[] = {0, 1};
+  const auto g1 = plan_grasp(world, {allowed, d, GraspGoal::most}, Gripper{}, GraspParams{}, 9);
+  const auto g2 = plan_grasp(world, {allowed, d, GraspGoal::most}, Gripper{}, GraspParams{}, 9);
+  ASSERT_TRUE(g1 && g2);
+  EXPECT_EQ(g1->center, g2->center);
+  EXPECT_EQ(g1->jaw_axis, g2->jaw_axis);
+  EXPECT_EQ(g1->robustness, g2->robustness);
+}

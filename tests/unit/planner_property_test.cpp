@@ -1,0 +1,111 @@
+// Property tests over seeded random scenes: every promise of a plan, checked independently
+// (tests/support/plan_invariants.cpp, exact geometry) on scenes the planner was not tuned on.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "plan_invariants.hpp"
+#include "pushmog/planner/policy.hpp"
+#include "pushmog/planner/scene_generator.hpp"
+
+using namespace pushmog::planner;
+using pushmog::testing::plan_violations;
+using pushmog::testing::same_plan;
+
+namespace {
+
+struct Case {
+  Scene scene;
+  PlanOptions options;
+};
+
+// Seed k: 5 to 60 objects; every fourth scene departs from the paper's set (smaller or larger
+// objects, denser or sparser tables, another gripper, another linkage or cut height).
+Case random_case(std::uint64_t seed, Policy policy) {
+  std::mt19937_64 rng(seed * 7919 + 17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  SceneGeneratorParams g;
+  g.objects = 5 + static_cast<int>(seed % 56);
+  g.seed = seed;
+  PlanOptions o;
+  o.policy = policy;
+  o.seed = seed;
+  if (seed % 4 == 3) {
+    g.min_grasp_width = 0.012 + 0.02 * u(rng);
+    g.max_grasp_width = g.min_grasp_width + 0.005 + 0.02 * u(rng);
+    g.max_radius = std::max(0.02, g.max_grasp_width * (0.8 + 0.6 * u(rng)));
+    g.coverage = 0.15 + 0.2 * u(rng);
+    o.gripper.max_opening = 0.06 + 0.08 * u(rng);
+    o.gripper.push_opening_fraction = 0.2 + 0.3 * u(rng);
+    o.clustering.cut_height = 0.05 + 0.1 * u(rng);
+    o.clustering.linkage = u(rng) < 0.5 ? Linkage::single : Linkage::complete;
+  }
+  return {generate_scene(g), o};
+}
+
+struct Tally {
+  double opt = 0.0;
+  int scenes = 0, pushes = 0, infeasible = 0, objects = 0;
+};
+
+Tally check_policy(Policy policy, std::uint64_t scenes) {
+  Tally t;
+  for (std::uint64_t seed = 1; seed <= scenes; ++seed) {
+    const Case c = random_case(seed, policy);
+    const Plan plan = make_plan(c.scene, c.options);
+    const auto bad = plan_violations(c.scene, c.options, plan);
+    EXPECT_TRUE(bad.empty()) << to_string(policy) << " seed " << seed << ": " << bad.size() << " violations, first: "
+                             << bad.front();
+    if (policy != Policy::push_mog) EXPECT_EQ(plan.metrics.pushes, 0);
+    if (policy == Policy::sog) EXPECT_EQ(plan.metrics.trips, static_cast<int>(c.scene.objects.size()));
+    if (seed % 10 == 0) {
+      EXPECT_TRUE(same_plan(plan, make_plan(c.scene, c.options))) << "seed " << seed << " is not deterministic";
+    }
+    t.opt += plan.metrics.expected_opt;
+    t.pushes += plan.metrics.pushes;
+    t.infeasible += plan.metrics.infeasible_grasps;
+    t.objects += static_cast<int>(c.scene.objects.size());
+    ++t.scenes;
+  }
+  std::cout << to_string(policy) << ": " << t.scenes << " scenes, " << t.objects << " objects, mean expected OpT "
+            << t.opt / t.scenes << ", pushes " << t.pushes << ", infeasible grasps " << t.infeasible << "\n";
+  return t;
+}
+
+}  // namespace
+
+TEST(PlannerProperties, PushMogPlansKeepEveryPromiseOn200Scenes) {
+  const Tally t = check_policy(Policy::push_mog, 200);
+  EXPECT_GT(t.opt / t.scenes, 1.3);  // pushes must actually build multi-object grasps
+  EXPECT_LE(t.infeasible, t.objects / 200);
+}
+
+TEST(PlannerProperties, MogPlansKeepEveryPromise) {
+  const Tally t = check_policy(Policy::mog, 60);
+  EXPECT_LT(t.opt / t.scenes, 1.25);  // without pushes, multi-object grasps stay rare
+}
+
+TEST(PlannerProperties, SogPlansKeepEveryPromise) { check_policy(Policy::sog, 40); }
+
+TEST(PlannerProperties, PushesRaiseExpectedOptOverMogOnTheSameScenes) {
+  double push_mog = 0, mog = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    SceneGeneratorParams g;
+    g.seed = 1000 + seed;
+    const Scene s = generate_scene(g);
+    PlanOptions o;
+    push_mog += make_plan(s, o).metrics.expected_opt;
+    o.policy = Policy::mog;
+    mog += make_plan(s, o).metrics.expected_opt;
+  }
+  EXPECT_GT(push_mog, mog * 1.2);
+}
+
+TEST(PlannerProperties, ADifferentSeedStillGivesAValidPlan) {
+  Case c = random_case(42, Policy::push_mog);
+  for (std::uint64_t s : {1u, 2u, 3u}) {
+    c.options.seed = s;
+    const Plan p = make_plan(c.scene, c.options);
+    EXPECT_TRUE(plan_violations(c.scene, c.options, p).empty());
+  }
+}
