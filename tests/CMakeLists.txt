@@ -19,3 +19,9 @@ endif()
 if(PUSHMOG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+if(PUSHMOG_BUILD_TESTS)
+  add_test(NAME cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:pushmog>
+           ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(cli_test PROPERTIES TIMEOUT 120)
+endif()

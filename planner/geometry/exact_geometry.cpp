@@ -90,19 +90,14 @@ Polygon convex_polygon(std::span<const Vec2> vertices, const char* function) {
   return polygon;
 }
 
-// Area of the intersection of two simple counter-clockwise polygons. The result of
-// CGAL::intersection is a set of polygons with holes; for convex input there is at most one and
-// it has no holes, but the general sum costs nothing and stays correct.
+// Area of the intersection of two convex counter-clockwise polygons. CGAL::intersection yields
+// polygons with holes; two convex polygons meet in at most one convex piece, without holes
+// (none at all when they only touch, as the result is regularised).
 FT intersection_area(const Polygon& a, const Polygon& b) {
   std::vector<PolygonWithHoles> pieces;
   CGAL::intersection(a, b, std::back_inserter(pieces));
   FT area = 0;
-  for (const PolygonWithHoles& piece : pieces) {
-    area += piece.outer_boundary().area();
-    for (auto hole = piece.holes_begin(); hole != piece.holes_end(); ++hole) {
-      area += hole->area();  // holes are clockwise: their signed area is negative
-    }
-  }
+  for (const PolygonWithHoles& piece : pieces) area += piece.outer_boundary().area();
   return area;
 }
 
@@ -188,17 +183,14 @@ std::optional<double> translation_distance(std::span<const Vec2> moving, Vec2 di
   // reflected vertex list stays counter-clockwise.
   std::vector<Vec2> reflected(moving.begin(), moving.end());
   for (Vec2& v : reflected) v = -v;
-  const PolygonWithHoles m = CGAL::minkowski_sum_2(convex_polygon(obstacle, "translation_distance"),
-                                                   convex_polygon(reflected, "translation_distance"));
+  // The sum of two convex polygons is a convex polygon: its outer boundary is all of it.
+  const Polygon m = CGAL::minkowski_sum_2(convex_polygon(obstacle, "translation_distance"),
+                                          convex_polygon(reflected, "translation_distance"))
+                        .outer_boundary();
 
-  // Already overlapping or touching: the origin is in the closed set M (inside the outer
-  // boundary, not strictly inside a hole; the sum of convex polygons has no holes anyway).
+  // Already overlapping or touching: the origin is in the closed set M.
   const Point origin(0, 0);
-  bool origin_in_m = m.outer_boundary().bounded_side(origin) != CGAL::ON_UNBOUNDED_SIDE;
-  for (auto hole = m.holes_begin(); origin_in_m && hole != m.holes_end(); ++hole) {
-    if (hole->bounded_side(origin) == CGAL::ON_BOUNDED_SIDE) origin_in_m = false;
-  }
-  if (origin_in_m) return 0.0;
+  if (m.bounded_side(origin) != CGAL::ON_UNBOUNDED_SIDE) return 0.0;
   if (direction.x == 0.0 && direction.y == 0.0) return std::nullopt;  // standing still, apart
 
   // Outside M, the first point of M on the ray is on its boundary: the nearest hit of the ray
@@ -211,21 +203,17 @@ std::optional<double> translation_distance(std::span<const Vec2> moving, Vec2 di
     const FT t = (hit - origin) * d / dd;
     if (!best || t < *best) best = t;
   };
-  auto intersect_edges = [&](const Polygon& boundary) {
-    for (auto edge = boundary.edges_begin(); edge != boundary.edges_end(); ++edge) {
-      const auto hit = CGAL::intersection(ray, *edge);
-      if (!hit) continue;
-      if (const Point* point = boost::get<Point>(&*hit)) {
-        consider(*point);
-      } else if (const Epeck::Segment_2* overlap = boost::get<Epeck::Segment_2>(&*hit)) {
-        // The ray runs along this edge: it is touched first at the nearer end.
-        consider(overlap->source());
-        consider(overlap->target());
-      }
+  for (auto edge = m.edges_begin(); edge != m.edges_end(); ++edge) {
+    const auto hit = CGAL::intersection(ray, *edge);
+    if (!hit) continue;
+    if (const Point* point = boost::get<Point>(&*hit)) {
+      consider(*point);
+    } else if (const Epeck::Segment_2* overlap = boost::get<Epeck::Segment_2>(&*hit)) {
+      // The ray runs along this edge (sliding contact): it is touched first at the nearer end.
+      consider(overlap->source());
+      consider(overlap->target());
     }
-  };
-  intersect_edges(m.outer_boundary());
-  for (auto hole = m.holes_begin(); hole != m.holes_end(); ++hole) intersect_edges(*hole);
+  }
   if (!best) return std::nullopt;
   return to_double(*best);
 }
@@ -265,7 +253,9 @@ bool hulls_disjoint(std::span<const Vec2> a, std::span<const Vec2> b) {
   // Only predicates on input points are needed, so EPICK is exact here. Two closed convex sets
   // (points, segments or polygons) meet exactly when a vertex of one lies in the other (this
   // covers containment and single-point hulls) or a boundary segment of one meets a boundary
-  // segment of the other. Touching counts as meeting.
+  // segment of the other. Touching counts as meeting. One rule for every pair of hull shapes,
+  // rather than CGAL::do_intersect(Polygon_2, Polygon_2) for polygons plus special cases for
+  // points and segments (and without instantiating a second Boolean operation).
   const std::vector<Epick::Point_2> hull_a = hull_of<Epick>(a);
   const std::vector<Epick::Point_2> hull_b = hull_of<Epick>(b);
   for (const auto& p : hull_a) {

@@ -54,14 +54,18 @@ double signed_area_twice(std::span<const Vec2> v) {
   return s;
 }
 
-// A turn counts as collinear when the triangle it spans is thinner than this relative to its
-// longer edge: a nanometre-scale bump on a centimetre edge is noise, not a vertex.
+// A vertex is straight, and dropped, when its turn spans a triangle thinner than this relative
+// to its longer edge and the outline carries on forward through it: a nanometre-scale bump on
+// a centimetre edge is noise, not a vertex. An outline that doubles back (a spike) is kept, so
+// that the simplicity check reports it.
 constexpr double kCollinearTolerance = 1e-12;
 
-bool is_collinear(Vec2 a, Vec2 b, Vec2 c) {
+bool nearly_collinear(Vec2 a, Vec2 b, Vec2 c) {
   const double scale = std::max(norm(b - a), norm(c - b));
   return std::abs(cross(b - a, c - b)) <= kCollinearTolerance * scale * scale + 1e-30;
 }
+
+bool is_straight(Vec2 a, Vec2 b, Vec2 c) { return nearly_collinear(a, b, c) && dot(b - a, c - b) > 0.0; }
 
 std::string vertex_message(const char* what, std::size_t vertex) {
   std::ostringstream out;
@@ -110,7 +114,7 @@ ConvexPolygon ConvexPolygon::from_points(std::span<const Vec2> points) {
     changed = false;
     for (std::size_t i = 0; i < v.size() && v.size() >= 3; ++i) {
       const std::size_t n = v.size();
-      if (is_collinear(v[(i + n - 1) % n], v[i], v[(i + 1) % n])) {
+      if (is_straight(v[(i + n - 1) % n], v[i], v[(i + 1) % n])) {
         v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
         index.erase(index.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
@@ -179,9 +183,9 @@ ConvexPolygon convex_hull(std::span<const Vec2> points) {
   if (p.size() < 3) throw InvalidPolygon(PolygonDefect::too_few_vertices, 0, "hull spans no area");
   std::vector<Vec2> h(2 * p.size());
   std::size_t k = 0;
-  // Strict turns only, so collinear points never become vertices.
+  // Strict turns only (beyond rounding), so collinear points never become vertices.
   auto keep = [&](Vec2 q, std::size_t floor) {
-    while (k >= floor && cross(h[k - 1] - h[k - 2], q - h[k - 1]) <= 0.0) --k;
+    while (k >= floor && (cross(h[k - 1] - h[k - 2], q - h[k - 1]) <= 0.0 || nearly_collinear(h[k - 2], h[k - 1], q))) --k;
     h[k++] = q;
   };
   for (const Vec2& q : p) keep(q, 2);
@@ -236,32 +240,6 @@ bool overlaps(const ConvexPolygon& a, const ConvexPolygon& b, double tolerance) 
 
 namespace {
 
-// First time t >= 0 at which point p moving along d crosses into the half-plane behind one of
-// the polygon's edges while inside all others: a ray cast against a convex polygon.
-double ray_hit(Vec2 p, Vec2 d, const ConvexPolygon& poly) {
-  double t_enter = 0.0, t_exit = std::numeric_limits<double>::infinity();
-  const auto& v = poly.vertices();
-  for (std::size_t i = 0, n = v.size(); i < n; ++i) {
-    const Vec2 e = v[(i + 1) % n] - v[i];
-    // Inside means cross(e, x - v[i]) >= 0 for a counter-clockwise polygon.
-    const double s0 = cross(e, p - v[i]);
-    const double ds = cross(e, d);
-    if (ds == 0.0) {
-      if (s0 < 0.0) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    const double t = -s0 / ds;
-    if (ds > 0.0) t_enter = std::max(t_enter, t);
-    else t_exit = std::min(t_exit, t);
-    if (t_enter > t_exit) return std::numeric_limits<double>::infinity();
-  }
-  return t_enter;
-}
-
-}  // namespace
-
-namespace {
-
 // Whether the moving box, swept along `d` for t >= 0, ever meets the obstacle's box: most
 // pairs a planner asks about are nowhere near each other's path.
 bool boxes_may_meet(const Aabb& m, Vec2 d, const Aabb& o) {
@@ -280,13 +258,41 @@ bool boxes_may_meet(const Aabb& m, Vec2 d, const Aabb& o) {
 }  // namespace
 
 double translation_distance(const ConvexPolygon& moving, Vec2 direction, const ConvexPolygon& obstacle) {
-  if (!boxes_may_meet(moving.bounds(), direction, obstacle.bounds())) return std::numeric_limits<double>::infinity();
-  if (penetration_depth(moving, obstacle) > 0.0) return 0.0;
-  // For two convex polygons the first contact is a vertex of one meeting an edge of the other.
-  double best = std::numeric_limits<double>::infinity();
-  for (const Vec2& p : moving.vertices()) best = std::min(best, ray_hit(p, direction, obstacle));
-  for (const Vec2& p : obstacle.vertices()) best = std::min(best, ray_hit(p, -direction, moving));
-  return best;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!boxes_may_meet(moving.bounds(), direction, obstacle.bounds())) return kInf;
+  // Separating axes over time: along each edge normal n the projections overlap for t in an
+  // interval, so the polygons intersect for t in the intersection of those intervals. The
+  // same intervals narrowed by the tolerance tell whether the contact ever becomes an
+  // overlap; one that only grazes or slides along a face does not stop the motion.
+  double lo = -kInf, hi = kInf, lo_deep = -kInf, hi_deep = kInf;
+  auto axes_of = [&](const ConvexPolygon& p) {
+    const auto& v = p.vertices();
+    for (std::size_t i = 0, n = v.size(); i < n; ++i) {
+      const Vec2 e = v[(i + 1) % n] - v[i];
+      const Vec2 axis = perp(e) / norm(e);
+      const auto [alo, ahi] = moving.project(axis);
+      const auto [blo, bhi] = obstacle.project(axis);
+      const double speed = dot(direction, axis);
+      if (speed == 0.0) {
+        if (std::min(ahi, bhi) - std::max(alo, blo) <= kOverlapTolerance) lo_deep = kInf;
+        continue;
+      }
+      double t0 = (blo - ahi) / speed, t1 = (bhi - alo) / speed;
+      double d0 = (blo - ahi + kOverlapTolerance) / speed, d1 = (bhi - alo - kOverlapTolerance) / speed;
+      if (speed < 0.0) {
+        std::swap(t0, t1);
+        std::swap(d0, d1);
+      }
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+      lo_deep = std::max(lo_deep, d0);
+      hi_deep = std::min(hi_deep, d1);
+    }
+  };
+  axes_of(moving);
+  axes_of(obstacle);
+  if (std::max(lo_deep, 0.0) > hi_deep) return kInf;
+  return std::max(lo, 0.0);
 }
 
 ConvexPolygon swept_hull(const ConvexPolygon& polygon, Vec2 displacement) {

@@ -18,6 +18,7 @@ struct Planner {
   World world;
   std::vector<double> d_star;
   Plan plan;
+  std::vector<std::pair<int, std::vector<int>>> deferred;  // (cluster, objects) with no clean grasp yet
 
   void emit_grasp(GraspStep grasp, int cluster) {
     grasp.cluster = cluster;
@@ -42,9 +43,9 @@ struct Planner {
   // The grasp that lifts the most of `objects` where they now lie. Small sets try every
   // subset, largest first (a grasp must lift exactly its subset, so these searches prune
   // hard and stop at the first fully robust candidate); larger ones search for the most at
-  // once. An object that no grasp takes with others gets a wider search alone, and failing
-  // that, an infeasible grasp.
-  GraspStep best_grasp(const std::vector<int>& objects) const {
+  // once. An object that no grasp takes with others gets a wider search alone; nullopt when
+  // none of them can be grasped cleanly now.
+  std::optional<GraspStep> best_grasp(const std::vector<int>& objects) const {
     constexpr std::size_t kSubsetLimit = 4;
     auto search = [&](std::span<const int> allowed, GraspGoal goal, const GraspParams& params) {
       return plan_grasp(world, {allowed, d_star, goal}, options.gripper, params, options.seed);
@@ -73,18 +74,44 @@ struct Planner {
     for (const GraspParams* params : std::array<const GraspParams*, 2>{&options.grasp, &wide}) {
       for (int id : objects) {
         const int single[] = {id};
-        if (auto g = search(single, GraspGoal::all, *params)) return *g;
+        if (auto g = search(single, GraspGoal::all, *params)) return g;
       }
     }
-    return infeasible_grasp(objects.front());
+    return std::nullopt;
   }
 
+  // Grasps `objects` of `cluster` until none is left or none can be grasped cleanly; those are
+  // deferred, since clearing the rest of the table may free room for the pads.
   void grasp_all(std::vector<int> objects, int cluster) {
     while (!objects.empty()) {
-      GraspStep g = best_grasp(objects);
-      std::erase_if(objects, [&](int id) { return std::binary_search(g.objects.begin(), g.objects.end(), id); });
-      emit_grasp(std::move(g), cluster);
+      std::optional<GraspStep> g = best_grasp(objects);
+      if (!g) {
+        deferred.push_back({cluster, std::move(objects)});
+        return;
+      }
+      std::erase_if(objects, [&](int id) { return std::binary_search(g->objects.begin(), g->objects.end(), id); });
+      emit_grasp(std::move(*g), cluster);
     }
+  }
+
+  // Retries the deferred objects while any of them can now be grasped; what is left gets an
+  // infeasible grasp each.
+  void grasp_deferred() {
+    auto waiting = [&] {
+      std::size_t n = 0;
+      for (const auto& entry : deferred) n += entry.second.size();
+      return n;
+    };
+    for (std::size_t before = waiting() + 1; waiting() > 0 && waiting() < before;) {
+      before = waiting();
+      auto retry = std::move(deferred);
+      deferred.clear();
+      for (auto& [cluster, objects] : retry) grasp_all(std::move(objects), cluster);
+    }
+    for (auto& [cluster, objects] : deferred) {
+      for (int id : objects) emit_grasp(infeasible_grasp(id), cluster);
+    }
+    deferred.clear();
   }
 
   // Alg. 3 with the grasp in the loop: objects are fork-pushed toward the central one nearest
@@ -165,7 +192,7 @@ std::vector<std::vector<int>> clusters_for(const Scene& scene, const PlanOptions
 
 Plan make_plan(const Scene& scene, const PlanOptions& options) {
   options.validate();
-  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}};
+  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}, {}};
   p.plan.policy = options.policy;
   const auto clusters = clusters_for(scene, options, p.d_star);
   for (std::size_t k = 0; k < clusters.size(); ++k) {
@@ -179,6 +206,7 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
       p.grasp_all(cluster.objects, id);
     }
   }
+  p.grasp_deferred();
   PlanMetrics& m = p.plan.metrics;
   m.clusters = static_cast<int>(p.plan.clusters.size());
   int lifted = 0;

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <random>
 #include <stdexcept>
-#include <string>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -128,11 +128,10 @@ double circumradius(const ConvexPolygon& polygon) {
   return radius;
 }
 
-// A convex polygon with `sides` vertices and minimum width `width`, on the micrometre grid,
-// centred near the origin, whose circumradius about its centroid is at most `max_radius`;
-// nullopt when this draw misses.
+// A convex polygon with `sides` vertices and minimum width about `width`, on the micrometre
+// grid, centred near the origin; nullopt when this draw misses the protocol's bounds.
 std::optional<ConvexPolygon> draw_shape(Random& random, int sides, double width,
-                                        double max_radius) {
+                                        const SceneGeneratorParams& p) {
   const std::vector<Vec2> star = draw_star(random, sides);
   try {
     const ConvexPolygon unit_shape = ConvexPolygon::from_points(star);
@@ -145,7 +144,10 @@ std::optional<ConvexPolygon> draw_shape(Random& random, int sides, double width,
     }
     ConvexPolygon shape = ConvexPolygon::from_points(scaled);
     if (static_cast<int>(shape.size()) != sides) return std::nullopt;
-    if (circumradius(shape) > max_radius) return std::nullopt;
+    if (circumradius(shape) > p.max_radius) return std::nullopt;
+    // The grid moves the width by up to a micrometre: keep the range exact.
+    const double snapped_width = minimum_width(shape).width;
+    if (snapped_width < p.min_grasp_width || snapped_width > p.max_grasp_width) return std::nullopt;
     return shape;
   } catch (const InvalidPolygon&) {
     return std::nullopt;  // jitter made a reflex vertex: draw again
@@ -156,7 +158,7 @@ ConvexPolygon make_shape(Random& random, const SceneGeneratorParams& p) {
   for (int attempt = 0; attempt < kShapeAttempts; ++attempt) {
     const int sides = random.integer(p.min_sides, p.max_sides);
     const double width = random.uniform(p.min_grasp_width, p.max_grasp_width);
-    if (auto shape = draw_shape(random, sides, width, p.max_radius)) return *std::move(shape);
+    if (auto shape = draw_shape(random, sides, width, p)) return *std::move(shape);
   }
   throw std::invalid_argument("scene generator: no polygon of " + std::to_string(p.min_sides) +
                               ".." + std::to_string(p.max_sides) +
@@ -233,12 +235,13 @@ Scene generate_scene(const SceneGeneratorParams& params) {
   for (int i = 0; i < params.objects; ++i) {
     // Snapping the offset keeps every vertex on the grid: grid + grid stays on the grid.
     const Vec2 offset = to_micrometre_grid(centers[i] - shapes[i].centroid());
-    ObjectSpec spec{"o" + std::to_string(i), {}, heights[i]};
+    ObjectSpec spec{"o", {}, heights[i]};
+    spec.id += std::to_string(i);  // not "o" + ...: GCC 12 warns falsely (-Wrestrict) on that
     spec.polygon.reserve(shapes[i].size());
     for (const Vec2 v : shapes[i].vertices()) spec.polygon.push_back(to_micrometre_grid(v + offset));
     specs.push_back(std::move(spec));
   }
-  const Vec2 bin{workspace.max.x + 0.15, (workspace.min.y + workspace.max.y) / 2};
+  const Vec2 bin = to_micrometre_grid(Vec2{workspace.max.x + 0.15, (workspace.min.y + workspace.max.y) / 2});
   return build_scene(specs, workspace, bin);
 }
 

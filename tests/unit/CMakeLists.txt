@@ -6,3 +6,8 @@ pushmog_unit_test(fork_push_test fork_push_test.cpp)
 pushmog_unit_test(grasp_test grasp_test.cpp)
 pushmog_unit_test(policy_test policy_test.cpp)
 pushmog_unit_test(planner_property_test planner_property_test.cpp)
+pushmog_unit_test(scene_generator_test scene_generator_test.cpp)
+pushmog_unit_test(api_test api_test.cpp)
+target_link_libraries(api_test PRIVATE pushmog_api)
+# The wire contract's worked example (a copy of shared/examples), read by the tests.
+target_compile_definitions(api_test PRIVATE PUSHMOG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tests/data/examples")

@@ -44,7 +44,7 @@ Json example() { return Json::parse(kSceneText); }
 // What parse_scene_request reports for `request`, sent as text the way a client sends it.
 Problems problems_of(const Json& request, const Limits& limits = {}) {
   try {
-    parse_scene_request(request.dump(), limits);
+    parse_scene_request_text(request.dump(), limits);
   } catch (const ValidationError& invalid) {
     return invalid.errors();
   }
@@ -65,7 +65,7 @@ Json polygon(std::initializer_list<std::pair<double, double>> points) {
 // The example scene and defaults
 
 TEST(ParseSceneRequest, ExampleScene) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   ASSERT_EQ(request.scene.objects.size(), 3u);
   EXPECT_EQ(request.scene.objects[1].id, "b");
   EXPECT_EQ(request.scene.objects[1].polygon.size(), 5u);
@@ -80,7 +80,7 @@ TEST(ParseSceneRequest, ExampleScene) {
 TEST(ParseSceneRequest, EverythingButObjectsHasADefault) {
   Json request = example();
   for (const char* field : {"gripper", "workspace", "bin", "policy"}) request.erase(field);
-  const SceneRequest parsed = parse_scene_request(request.dump());
+  const SceneRequest parsed = parse_scene_request_text(request.dump());
   const planner::PlanOptions defaults;
   EXPECT_EQ(parsed.scene.workspace.min, (Vec2{0.0, 0.0}));
   EXPECT_EQ(parsed.scene.workspace.max, (Vec2{0.6, 0.4}));
@@ -95,7 +95,7 @@ TEST(ParseSceneRequest, EverythingButObjectsHasADefault) {
 }
 
 TEST(ParseSceneRequest, EmptySceneIsValid) {
-  const SceneRequest request = parse_scene_request(std::string_view(R"({"objects": []})"));
+  const SceneRequest request = parse_scene_request_text(std::string_view(R"({"objects": []})"));
   EXPECT_TRUE(request.scene.objects.empty());
   const planner::Plan plan = planner::make_plan(request.scene, request.options);
   const auto json = plan_to_json(request.scene, plan, {});
@@ -114,7 +114,7 @@ TEST(ParseSceneRequest, EveryOptionIsRead) {
       {"direction_steps", 2}, {"grid_x", 5}, {"grid_y", 6}, {"angles", 9},
       {"pad_clearance", 0.007}, {"position_error", 0.002}, {"angle_error", 0.05},
       {"robustness_samples", 4}, {"squeeze_tolerance", 0.0004}, {"predicted_scenes", true}};
-  const SceneRequest parsed = parse_scene_request(request.dump());
+  const SceneRequest parsed = parse_scene_request_text(request.dump());
   const planner::PlanOptions& o = parsed.options;
   EXPECT_EQ(o.policy, planner::Policy::mog);
   EXPECT_EQ(o.seed, 18446744073709551615ull);
@@ -169,7 +169,7 @@ TEST(ParseJsonText, NumberBeyondDoubleRangeIsMalformed) {
   const std::string coordinate = "0.215";
   text.replace(text.find(coordinate), coordinate.size(), "1e400");
   try {
-    parse_scene_request(text);
+    parse_scene_request_text(text);
     FAIL() << "expected MalformedJson";
   } catch (const MalformedJson& malformed) {
     EXPECT_NE(std::string(malformed.what()).find("number overflow"), std::string::npos) << malformed.what();
@@ -182,7 +182,7 @@ TEST(ParseJsonText, TenThousandOpenBracketsAreRefusedWithoutCrashing) {
   std::string objects;
   for (int i = 0; i < 10'000; ++i) objects += R"({"a":)";
   EXPECT_THROW(parse_json_text(objects), NestingTooDeep);
-  EXPECT_THROW(parse_scene_request(R"({"objects": )" + std::string(10'000, '[')), NestingTooDeep);
+  EXPECT_THROW(parse_scene_request_text(R"({"objects": )" + std::string(10'000, '[')), NestingTooDeep);
 }
 
 TEST(ParseJsonText, DepthLimitIsExact) {
@@ -211,10 +211,10 @@ TEST(ParseJsonText, LongArrayOfObjectsParsesInLinearTime) {
 }
 
 TEST(ParseJsonText, AllRequestErrorsShareABase) {
-  EXPECT_THROW(parse_scene_request(std::string_view("{")), RequestError);
-  EXPECT_THROW(parse_scene_request(std::string_view("[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[")),
+  EXPECT_THROW(parse_scene_request_text(std::string_view("{")), RequestError);
+  EXPECT_THROW(parse_scene_request_text(std::string_view("[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[")),
                RequestError);
-  EXPECT_THROW(parse_scene_request(std::string_view("{}")), RequestError);
+  EXPECT_THROW(parse_scene_request_text(std::string_view("{}")), RequestError);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -269,7 +269,7 @@ TEST(Validation, DuplicateIdOfAnInvalidObjectIsStillReported) {
 
 TEST(Validation, CoordinateNotANumber) {
   Json request = example();
-  request["objects"][3 - 2]["polygon"][2][0] = "0.1";
+  request["objects"][1]["polygon"][2][0] = "0.1";
   request["objects"][2]["polygon"][0][1] = nullptr;
   request["objects"][0]["polygon"][3][0] = true;
   EXPECT_EQ(problems_of(request), (Problems{{"/objects/0/polygon/3/0", "must be a number"},
@@ -429,8 +429,8 @@ TEST(Validation, Gripper) {
                         {"push_opening_fraction", 1.5}};
   EXPECT_EQ(problems_of(request),
             (Problems{{"/gripper/max_opening", "must be a positive number (metres)"},
-                      {"/gripper/pad_thickness", "must be a positive number (metres)"},
                       {"/gripper/pad_width", "must be a number"},
+                      {"/gripper/pad_thickness", "must be a positive number (metres)"},
                       {"/gripper/push_opening_fraction", "must be a number in (0, 1]"}}));
 }
 
@@ -466,7 +466,7 @@ TEST(Validation, SeedBeyondSixtyFourBits) {
   std::string text = request.dump();
   text.insert(text.size() - 1, R"(,"options":{"seed":18446744073709551616})");
   try {
-    parse_scene_request(text);
+    parse_scene_request_text(text);
     FAIL() << "expected ValidationError";
   } catch (const ValidationError& invalid) {
     EXPECT_EQ(invalid.errors(), one("/options/seed", "must be a non-negative integer"));
@@ -539,7 +539,7 @@ TEST(Validation, ProblemListIsCapped) {
   Limits limits;
   limits.max_problems = 2;
   try {
-    parse_scene_request(request.dump(), limits);
+    parse_scene_request_text(request.dump(), limits);
     FAIL() << "expected ValidationError";
   } catch (const ValidationError& invalid) {
     EXPECT_EQ(invalid.errors().size(), 2u);
@@ -613,13 +613,13 @@ void expect_contains(const nlohmann::ordered_json& actual, const Json& expected,
 }
 
 TEST(PlanJson, HasTheContractsFieldsAndValues) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   const auto json = plan_to_json(request.scene, example_plan(), {0.4, false});
   expect_contains(json, Json::parse(kPlanText), "");
 }
 
 TEST(PlanJson, FieldOrderFollowsTheContract) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   const auto json = plan_to_json(request.scene, example_plan(), {0.4, false});
   const auto keys = [](const nlohmann::ordered_json& object) {
     std::vector<std::string> names;
@@ -639,7 +639,7 @@ TEST(PlanJson, FieldOrderFollowsTheContract) {
 }
 
 TEST(PlanJson, NumbersAreRoundedToMicroUnits) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   const auto json = plan_to_json(request.scene, example_plan(), {0.40000049, false});
   EXPECT_EQ(json["steps"][0]["jaw_axis"].get<double>(), 1.570796);
   EXPECT_EQ(json["steps"][0]["object_pose_after"]["position"][0].get<double>(), 0.237457);
@@ -650,7 +650,7 @@ TEST(PlanJson, NumbersAreRoundedToMicroUnits) {
 }
 
 TEST(PlanJson, PredictedScenesListWhatIsStillOnTheTable) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   const auto json = plan_to_json(request.scene, example_plan(), {0.4, true});
   const auto& steps = json["steps"];
   ASSERT_EQ(steps.size(), 3u);
@@ -666,7 +666,7 @@ TEST(PlanJson, PredictedScenesListWhatIsStillOnTheTable) {
 }
 
 TEST(PlanJson, PlanOfTheExampleSceneHasTheContractShape) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   const planner::Plan plan = planner::make_plan(request.scene, request.options);
   const auto json = plan_to_json(request.scene, plan, {1.0, false});
   EXPECT_EQ(json["policy"], "push-mog");
@@ -692,7 +692,7 @@ TEST(PlanJson, PlanOfTheExampleSceneHasTheContractShape) {
 // Scene -> JSON
 
 TEST(SceneJson, ExampleRoundTripsToTheSameDocument) {
-  const SceneRequest request = parse_scene_request(kSceneText);
+  const SceneRequest request = parse_scene_request_text(kSceneText);
   EXPECT_EQ(Json::parse(scene_request_to_json(request).dump()), example());
 }
 
@@ -700,10 +700,10 @@ TEST(SceneJson, OptionsThatDifferFromTheDefaultsRoundTrip) {
   Json request = example();
   request["options"] = {{"seed", 42}, {"linkage", "single"}, {"cut_height", 0.2}, {"grid_x", 9},
                         {"predicted_scenes", true}};
-  const SceneRequest parsed = parse_scene_request(request.dump());
+  const SceneRequest parsed = parse_scene_request_text(request.dump());
   const auto written = scene_request_to_json(parsed);
   EXPECT_EQ(Json::parse(written.dump()), request);
-  const SceneRequest reread = parse_scene_request(written.dump());
+  const SceneRequest reread = parse_scene_request_text(written.dump());
   EXPECT_EQ(reread.options.seed, 42u);
   EXPECT_EQ(reread.options.clustering.linkage, planner::Linkage::single);
   EXPECT_EQ(reread.options.grasp.grid_x, 9);
@@ -715,7 +715,7 @@ TEST(SceneJson, GeneratedSceneReadsBackExactly) {
   params.objects = 34;
   const SceneRequest generated{planner::generate_scene(params), {}, false};
   const std::string text = scene_request_to_json(generated).dump(2);
-  const SceneRequest reread = parse_scene_request(text);
+  const SceneRequest reread = parse_scene_request_text(text);
   ASSERT_EQ(reread.scene.objects.size(), generated.scene.objects.size());
   for (std::size_t i = 0; i < generated.scene.objects.size(); ++i) {
     EXPECT_EQ(reread.scene.objects[i].id, generated.scene.objects[i].id);

@@ -125,7 +125,9 @@ TEST(Clustering, PropertiesHoldOnRandomScenesForBothLinkages) {
           ++seen[i];
           summed += d[i];
         }
-        if (members.size() > 1) EXPECT_LE(summed, 0.085 + 1e-12);
+        if (members.size() > 1) {
+          EXPECT_LE(summed, 0.085 + 1e-12);
+        }
         if (linkage == Linkage::complete) {
           for (int i : members)
             for (int j : members)

@@ -299,9 +299,11 @@ TEST(GeometryExact, SweptHullIsTheExactHullOfStartAndEnd) {
     const std::vector<Vec2> points = concat(p.vertices(), translated_points(p.vertices(), displacement));
     const ConvexPolygon swept = swept_hull(p, displacement);
     const double exact = exact::hull_area(points);
-    ASSERT_NEAR(swept.area(), exact, 1e-12 * exact) << "case " << i;
+    // The hull drops points within rounding of a hull edge (kCollinearTolerance): each such
+    // sliver is far below 1e-15 m^2 at these sizes.
+    ASSERT_NEAR(swept.area(), exact, 1e-12 * exact + 1e-15) << "case " << i;
     // Its vertices span the whole exact hull (they are input points, so equal area means equal hull).
-    ASSERT_NEAR(exact::hull_area(swept.vertices()), exact, 1e-12 * exact) << "case " << i;
+    ASSERT_NEAR(exact::hull_area(swept.vertices()), exact, 1e-12 * exact + 1e-15) << "case " << i;
     ASSERT_FALSE(exact::find_edge_crossing(swept.vertices())) << "case " << i;
     ASSERT_FALSE(redundant_vertex(swept.vertices(), rounding_collinear)) << "case " << i << " " << describe(swept);
   }

@@ -233,8 +233,11 @@ TEST(TranslationDistance, Glancing) {
   const ConvexPolygon moving = box(0, 0, 1, 1);
   // The obstacle's corner (2, 0.999) is first met by the moving square's right edge.
   EXPECT_DOUBLE_EQ(translation_distance(moving, {1, 0}, box(2, 0.999, 3, 2)), 1.0);
-  // Sliding contact: the top edge runs along the obstacle's bottom edge from x = 2 on.
-  EXPECT_DOUBLE_EQ(translation_distance(moving, {1, 0}, box(2, 1, 3, 2)), 1.0);
+  // Sliding contact: the top edge runs along the obstacle's bottom edge from x = 2 on, but the
+  // two never overlap, so nothing stops the motion (the same notion of touching as overlaps()).
+  EXPECT_EQ(translation_distance(moving, {1, 0}, box(2, 1, 3, 2)), std::numeric_limits<double>::infinity());
+  // A hair deeper and it is a real contact.
+  EXPECT_DOUBLE_EQ(translation_distance(moving, {1, 0}, box(2, 0.9999, 3, 2)), 1.0);
 }
 
 TEST(TranslationDistance, Missing) {
@@ -404,6 +407,21 @@ TEST(Angles, NormalizeAngle) {
     EXPECT_NEAR(std::sin(n), std::sin(a), 1e-12);
     EXPECT_NEAR(std::cos(n), std::cos(a), 1e-12);
   }
+}
+
+TEST(TranslationDistance, FaceToFaceSlideWithinRoundingIsNotAContact) {
+  // Two rotated boxes face to face, pushed along the shared face (found against the exact
+  // oracle): their SAT depth is 1.4e-17 m, rounding; they never overlap, so nothing stops.
+  const ConvexPolygon obstacle = ConvexPolygon::from_points(std::vector<Vec2>{
+      {-0.16324552306676796, -0.19209617948776886}, {-0.13997758824804693, -0.22067190286896327},
+      {-0.098512826672697382, -0.18690900011620309}, {-0.12178076149141841, -0.15833327673500869}});
+  const ConvexPolygon moving = ConvexPolygon::from_points(std::vector<Vec2>{
+      {-0.11205779600293664, -0.19793806346810378}, {-0.091229030416365292, -0.22351820405259248},
+      {-0.0742060326592624, -0.20965713754702259}, {-0.095034798245833746, -0.18407699696253388}});
+  const Vec2 d{0.77544739970493615, 0.63141217147822948};
+  EXPECT_FALSE(overlaps(moving, obstacle));
+  EXPECT_EQ(translation_distance(moving, d, obstacle), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(translation_distance(moving, -d, obstacle), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

@@ -56,8 +56,12 @@ Tally check_policy(Policy policy, std::uint64_t scenes) {
     const auto bad = plan_violations(c.scene, c.options, plan);
     EXPECT_TRUE(bad.empty()) << to_string(policy) << " seed " << seed << ": " << bad.size() << " violations, first: "
                              << bad.front();
-    if (policy != Policy::push_mog) EXPECT_EQ(plan.metrics.pushes, 0);
-    if (policy == Policy::sog) EXPECT_EQ(plan.metrics.trips, static_cast<int>(c.scene.objects.size()));
+    if (policy != Policy::push_mog) {
+      EXPECT_EQ(plan.metrics.pushes, 0);
+    }
+    if (policy == Policy::sog) {
+      EXPECT_EQ(plan.metrics.trips, static_cast<int>(c.scene.objects.size()));
+    }
     if (seed % 10 == 0) {
       EXPECT_TRUE(same_plan(plan, make_plan(c.scene, c.options))) << "seed " << seed << " is not deterministic";
     }
@@ -99,6 +103,39 @@ TEST(PlannerProperties, PushesRaiseExpectedOptOverMogOnTheSameScenes) {
     mog += make_plan(s, o).metrics.expected_opt;
   }
   EXPECT_GT(push_mog, mog * 1.2);
+}
+
+// Rows of touching or nearly touching squares, unlike anything the generator makes: pads often
+// have no room, so some grasps are reported infeasible, but never a promise broken silently.
+TEST(PlannerProperties, TouchingGridsKeepEveryPromise) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int infeasible = 0, objects = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double side = 0.02 + 0.02 * u(rng), gap = k % 3 == 0 ? 0.0 : 0.004 * u(rng);
+    std::vector<ObjectSpec> specs;
+    for (int i = 0; i < 2 + k % 6; ++i) {
+      for (int j = 0; j < 1 + k % 4; ++j) {
+        const Vec2 c{0.05 + i * (side + gap) + side / 2, 0.05 + j * (side + gap) + side / 2};
+        const double h = side / 2;
+        specs.push_back({std::to_string(i) + "," + std::to_string(j),
+                         {{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h}},
+                         0.03});
+      }
+    }
+    const Scene scene = build_scene(specs, {{0, 0}, {0.6, 0.4}}, {0.7, 0.2});
+    for (Policy policy : {Policy::sog, Policy::mog, Policy::push_mog}) {
+      PlanOptions o;
+      o.policy = policy;
+      const Plan plan = make_plan(scene, o);
+      const auto bad = plan_violations(scene, o, plan);
+      EXPECT_TRUE(bad.empty()) << "grid " << k << " " << to_string(policy) << ": " << bad.front();
+      infeasible += plan.metrics.infeasible_grasps;
+      objects += static_cast<int>(scene.objects.size());
+    }
+  }
+  std::cout << "touching grids: " << infeasible << " infeasible grasps for " << objects << " objects\n";
+  EXPECT_LT(infeasible, objects / 10);
 }
 
 TEST(PlannerProperties, ADifferentSeedStillGivesAValidPlan) {

@@ -66,8 +66,8 @@ TEST(SceneGenerator, SeedOneIsPinned) {
   EXPECT_TRUE(on_micrometre_grid(first.x) && on_micrometre_grid(last.y));
   // Recorded from this implementation; update deliberately, with the scenes that depend on it.
   EXPECT_EQ(scene.objects.front().polygon.size(), 5u);
-  EXPECT_DOUBLE_EQ(first.x, 0.485436);
-  EXPECT_DOUBLE_EQ(last.y, 0.112154);
+  EXPECT_EQ(first.x, 0.454246);
+  EXPECT_EQ(last.y, 0.265169);
 }
 
 TEST(SceneGenerator, ObjectsCountIdsAndHeights) {
@@ -75,7 +75,7 @@ TEST(SceneGenerator, ObjectsCountIdsAndHeights) {
   const Scene scene = generate_scene(params);
   ASSERT_EQ(scene.objects.size(), 50u);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    EXPECT_EQ(scene.objects[i].id, "o" + std::to_string(i));
+    EXPECT_EQ(scene.objects[i].id, std::string("o").append(std::to_string(i)));
     EXPECT_GE(scene.objects[i].height, params.min_height);
     EXPECT_LE(scene.objects[i].height, params.max_height);
   }
@@ -90,8 +90,8 @@ TEST(SceneGenerator, ShapesFollowTheProtocol) {
       EXPECT_GE(static_cast<int>(polygon.size()), params.min_sides);
       EXPECT_LE(static_cast<int>(polygon.size()), params.max_sides);
       const double width = minimum_width(polygon).width;
-      EXPECT_GE(width, params.min_grasp_width - 1e-9) << object.id << " seed " << seed;
-      EXPECT_LE(width, params.max_grasp_width + 1e-9) << object.id << " seed " << seed;
+      EXPECT_GE(width, params.min_grasp_width) << object.id << " seed " << seed;
+      EXPECT_LE(width, params.max_grasp_width) << object.id << " seed " << seed;
       EXPECT_LE(circumradius(polygon), params.max_radius + 1e-9) << object.id << " seed " << seed;
       for (const Vec2 v : polygon.vertices()) {
         EXPECT_TRUE(on_micrometre_grid(v.x) && on_micrometre_grid(v.y));
@@ -133,7 +133,10 @@ TEST(SceneGenerator, DefaultWorkspaceIsSevenByFiveAtTheCoverage) {
   EXPECT_NEAR(circles / (size.x * size.y), params.coverage, 1e-4);
   EXPECT_NEAR(size.x, 0.70, 0.01);
   EXPECT_NEAR(size.y, 0.50, 0.01);
-  EXPECT_EQ(scene.bin, (Vec2{scene.workspace.max.x + 0.15, size.y / 2}));
+  // On the micrometre grid, like every generated coordinate.
+  EXPECT_NEAR(scene.bin.x, scene.workspace.max.x + 0.15, 1e-6);
+  EXPECT_NEAR(scene.bin.y, size.y / 2, 1e-6);
+  EXPECT_TRUE(on_micrometre_grid(scene.bin.x) && on_micrometre_grid(scene.bin.y));
 }
 
 TEST(SceneGenerator, GivenWorkspaceIsUsed) {

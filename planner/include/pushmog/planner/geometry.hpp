@@ -138,7 +138,9 @@ double penetration_depth(const ConvexPolygon& a, const ConvexPolygon& b);
 bool overlaps(const ConvexPolygon& a, const ConvexPolygon& b, double tolerance = kOverlapTolerance);
 
 // How far `moving` can translate along the unit vector `direction` before it touches
-// `obstacle`: 0 when they already overlap, +infinity when it never does.
+// `obstacle`: 0 when they already overlap, +infinity when it never does. Touching means
+// overlapping by kOverlapTolerance, as for overlaps(): a body sliding along another's face
+// within rounding is not stopped by it.
 double translation_distance(const ConvexPolygon& moving, Vec2 direction, const ConvexPolygon& obstacle);
 
 // The region swept by `polygon` translating by `displacement`: hull of start and end.

@@ -1,0 +1,19 @@
+// Input limits: what one request may ask of the service, so that its cost stays bounded.
+#pragma once
+
+#include <cstddef>
+
+namespace pushmog::api {
+
+struct Limits {
+  std::size_t max_depth = 32;            // nesting of arrays and objects (a scene needs 5)
+  std::size_t max_objects = 20'000;      // objects per scene
+  std::size_t max_vertices = 64;         // vertices per polygon
+  std::size_t max_id_length = 256;       // bytes in an object id
+  double max_abs_coordinate = 100.0;     // every coordinate and length, metres
+  std::size_t max_problems = 1'000;      // problems listed in one ValidationError
+  // options.predicted_scenes lists every object after every step: O(objects^2) output.
+  std::size_t max_objects_with_predicted_scenes = 500;
+};
+
+}  // namespace pushmog::api

@@ -1,0 +1,3 @@
+# `pushmog`: plan a scene file, generate scenes, print a demo plan.
+add_executable(pushmog main.cpp commands.cpp text_io.cpp)
+target_link_libraries(pushmog PRIVATE pushmog_api CLI11::CLI11)

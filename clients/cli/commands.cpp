@@ -1,0 +1,64 @@
+#include "commands.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "pushmog/api/plan_json.hpp"
+#include "pushmog/api/scene_json.hpp"
+#include "pushmog/api/scene_request.hpp"
+#include "pushmog/planner/policy.hpp"
+#include "pushmog/planner/scene_generator.hpp"
+#include "text_io.hpp"
+
+namespace pushmog::cli {
+namespace {
+
+constexpr int kIndent = 2;
+
+// generate_scene's runtime_error means the objects do not fit the requested workspace: the
+// arguments are at fault (exit 2), not the tool.
+planner::Scene generated_scene(const planner::SceneGeneratorParams& params) {
+  try {
+    return planner::generate_scene(params);
+  } catch (const std::runtime_error& unfit) {
+    throw std::invalid_argument(unfit.what());
+  }
+}
+
+// The planner is pure; the time it took is measured here, around the call alone.
+nlohmann::ordered_json plan_json(const api::SceneRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  const planner::Plan plan = planner::make_plan(request.scene, request.options);
+  const std::chrono::duration<double, std::milli> elapsed = std::chrono::steady_clock::now() - start;
+  return api::plan_to_json(request.scene, plan, {elapsed.count(), request.predicted_scenes});
+}
+
+}  // namespace
+
+void generate_scene_file(const GenerateCommand& command) {
+  planner::SceneGeneratorParams params;
+  params.objects = command.objects;
+  params.seed = command.seed;
+  if (command.width && command.height) {
+    params.workspace = planner::Workspace{{0.0, 0.0}, {*command.width, *command.height}};
+  }
+  const api::SceneRequest request{generated_scene(params), {}, false};
+  write_text(command.output, api::scene_request_to_json(request).dump(kIndent) + "\n");
+}
+
+void plan_scene_file(const PlanCommand& command) {
+  api::SceneRequest request = api::parse_scene_request_text(read_text(command.scene_path));
+  if (command.policy) request.options.policy = *command.policy;
+  if (command.seed) request.options.seed = *command.seed;
+  write_text("", plan_json(request).dump(command.pretty ? kIndent : -1) + "\n");
+}
+
+void plan_demo_scene(const DemoCommand& command) {
+  planner::SceneGeneratorParams params;
+  params.objects = command.objects;
+  api::SceneRequest request{generated_scene(params), {}, false};
+  if (command.policy) request.options.policy = *command.policy;
+  write_text("", plan_json(request).dump(kIndent) + "\n");
+}
+
+}  // namespace pushmog::cli

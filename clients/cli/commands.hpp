@@ -1,0 +1,38 @@
+// The tool's commands. Each throws: api::RequestError for a bad scene, IoError for files,
+// std::invalid_argument / std::runtime_error when a scene cannot be generated.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "pushmog/planner/params.hpp"
+
+namespace pushmog::cli {
+
+struct GenerateCommand {
+  int objects = 34;
+  std::uint64_t seed = 1;
+  std::string output;  // stdout when empty
+  std::optional<double> width;  // workspace [0, 0]..[width, height]; sized to the objects when absent
+  std::optional<double> height;
+};
+void generate_scene_file(const GenerateCommand& command);
+
+struct PlanCommand {
+  std::string scene_path;  // "-" is stdin
+  std::optional<planner::Policy> policy;  // overrides the request's
+  std::optional<std::uint64_t> seed;      // overrides options.seed
+  bool pretty = false;
+};
+void plan_scene_file(const PlanCommand& command);
+
+// A generated scene (default generator seed) and its plan, printed indented: what the
+// README's run command shows.
+struct DemoCommand {
+  int objects = 34;
+  std::optional<planner::Policy> policy;
+};
+void plan_demo_scene(const DemoCommand& command);
+
+}  // namespace pushmog::cli

@@ -1,0 +1,119 @@
+// pushmog: generate scenes, plan scene files, print a demo plan.
+// Exit codes: 0 done, 1 I/O or internal error, 2 bad input (usage, request, generator params).
+#include <cstdint>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "pushmog/api/errors.hpp"
+#include "text_io.hpp"
+
+namespace {
+
+using namespace pushmog;
+
+constexpr int kExitIo = 1;
+constexpr int kExitBadInput = 2;
+
+const std::vector<std::string> kPolicies{"sog", "mog", "push-mog"};
+
+void print_problems(const api::ValidationError& invalid) {
+  for (const api::FieldError& error : invalid.errors()) {
+    std::cerr << "error: " << (error.pointer.empty() ? "(root)" : error.pointer) << ": "
+              << error.message << "\n";
+  }
+  if (invalid.omitted() > 0) std::cerr << "error: and " << invalid.omitted() << " more\n";
+}
+
+// Runs `command`, turning what it throws into a message and an exit code.
+template <typename Command>
+int run(Command&& command) {
+  try {
+    command();
+    return 0;
+  } catch (const api::ValidationError& invalid) {
+    print_problems(invalid);
+    return kExitBadInput;
+  } catch (const api::RequestError& bad) {
+    std::cerr << "error: " << bad.what() << "\n";
+    return kExitBadInput;
+  } catch (const cli::IoError& io) {
+    std::cerr << "error: " << io.what() << "\n";
+    return kExitIo;
+  } catch (const std::invalid_argument& bad) {
+    std::cerr << "error: " << bad.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& failure) {
+    std::cerr << "error: " << failure.what() << "\n";
+    return kExitIo;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pushmog: Push-MOG planning of multi-object grasps and fork pushes"};
+  app.require_subcommand(1);
+
+  CLI::App* scene = app.add_subcommand("scene", "Scene files");
+  scene->require_subcommand(1);
+  CLI::App* generate = scene->add_subcommand("generate", "Write a random scene (the paper's protocol) as JSON");
+  cli::GenerateCommand generate_command;
+  double width = 0.0, height = 0.0;
+  generate->add_option("--objects", generate_command.objects, "Number of objects")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100'000));
+  generate->add_option("--seed", generate_command.seed, "Random seed")->capture_default_str();
+  generate->add_option("--output,-o", generate_command.output, "Output file (default: stdout)");
+  CLI::Option* width_option =
+      generate->add_option("--width", width, "Workspace width (m); default: sized to the objects")
+          ->check(CLI::PositiveNumber);
+  CLI::Option* height_option =
+      generate->add_option("--height", height, "Workspace height (m)")->check(CLI::PositiveNumber);
+  width_option->needs(height_option);
+  height_option->needs(width_option);
+
+  CLI::App* plan = app.add_subcommand("plan", "Print the plan of a scene file as JSON");
+  cli::PlanCommand plan_command;
+  std::string plan_policy;
+  std::uint64_t plan_seed = 0;
+  plan->add_option("scene", plan_command.scene_path, "Scene JSON file, - for stdin")->required();
+  CLI::Option* plan_policy_option =
+      plan->add_option("--policy", plan_policy, "Override the scene's policy")->check(CLI::IsMember(kPolicies));
+  CLI::Option* plan_seed_option = plan->add_option("--seed", plan_seed, "Override options.seed");
+  plan->add_flag("--pretty", plan_command.pretty, "Indent the JSON");
+
+  CLI::App* demo = app.add_subcommand("demo", "Plan a generated scene (default seed) and print it");
+  cli::DemoCommand demo_command;
+  std::string demo_policy;
+  demo->add_option("--objects", demo_command.objects, "Number of objects")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100'000));
+  CLI::Option* demo_policy_option =
+      demo->add_option("--policy", demo_policy, "Policy (default push-mog)")->check(CLI::IsMember(kPolicies));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);  // prints help, or the usage error
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  if (generate->parsed()) {
+    if (width_option->count() > 0) {
+      generate_command.width = width;
+      generate_command.height = height;
+    }
+    return run([&] { cli::generate_scene_file(generate_command); });
+  }
+  if (plan->parsed()) {
+    if (plan_policy_option->count() > 0) plan_command.policy = planner::policy_from_string(plan_policy);
+    if (plan_seed_option->count() > 0) plan_command.seed = plan_seed;
+    return run([&] { cli::plan_scene_file(plan_command); });
+  }
+  if (demo_policy_option->count() > 0) demo_command.policy = planner::policy_from_string(demo_policy);
+  return run([&] { cli::plan_demo_scene(demo_command); });
+}

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Black-box tests of the `pushmog` tool: real binary, real files, asserting the plan's content.
+# Usage: cli_test.sh PUSHMOG_BINARY DATA_DIR
+set -uo pipefail
+pushmog=$1
+data=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME COMMAND...: the command must succeed
+  local name=$1
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name"
+  fi
+}
+
+# The hand-worked example: clusters {a, b} and {c}, one push of b, a grasp of both, OpT 1.5.
+"$pushmog" plan "$data/scene-small.json" > "$work/plan.json"
+check "example plan exits 0" test $? -eq 0
+check "example clusters" jq -e '[.clusters[].objects] == [["a","b"],["c"]]' "$work/plan.json"
+check "example push" jq -e '.steps[0].kind == "push" and .steps[0].object == "b"
+  and ((.steps[0].start[0] - 0.298) | fabs) < 1e-6 and ((.steps[0].end[0] - 0.266) | fabs) < 1e-6
+  and ((.steps[0].jaw_opening - 0.0255) | fabs) < 1e-9
+  and ((.steps[0].object_pose_after.position[0] - 0.237457) | fabs) < 1e-6' "$work/plan.json"
+check "example grasps" jq -e '.steps[1].kind == "grasp" and .steps[1].objects == ["a","b"]
+  and .steps[1].expected_count == 2 and .steps[2].objects == ["c"]' "$work/plan.json"
+check "example metrics" jq -e '.metrics.clusters == 2 and .metrics.pushes == 1 and .metrics.trips == 2
+  and .metrics.expected_opt == 1.5 and (.metrics.planning_ms | type) == "number"' "$work/plan.json"
+
+# Policies: sog takes one object per trip, mog never pushes.
+"$pushmog" plan "$data/scene-small.json" --policy sog > "$work/sog.json"
+check "sog trips" jq -e '.policy == "sog" and .metrics.trips == 3 and .metrics.pushes == 0' "$work/sog.json"
+"$pushmog" plan "$data/scene-small.json" --policy mog > "$work/mog.json"
+check "mog pushes" jq -e '.policy == "mog" and .metrics.pushes == 0' "$work/mog.json"
+
+# Generated scenes: deterministic for a seed, planned from stdin.
+"$pushmog" scene generate --objects 34 --seed 5 -o "$work/a.json"
+"$pushmog" scene generate --objects 34 --seed 5 > "$work/b.json"
+check "generator deterministic" cmp -s "$work/a.json" "$work/b.json"
+check "generator count" jq -e '.objects | length == 34' "$work/a.json"
+"$pushmog" plan - < "$work/a.json" > "$work/p1.json"
+"$pushmog" plan "$work/a.json" > "$work/p2.json"
+check "plan deterministic" cmp -s <(jq -S 'del(.metrics.planning_ms)' "$work/p1.json") \
+  <(jq -S 'del(.metrics.planning_ms)' "$work/p2.json")
+check "every object grasped once" jq -e '[.steps[] | select(.kind == "grasp") | .objects[]] | (length == 34 and (unique | length) == 34)' "$work/p1.json"
+"$pushmog" demo > "$work/demo.json"
+check "demo plans 34 objects" jq -e '[.clusters[].objects[]] | length == 34' "$work/demo.json"
+
+# Bad input: exit 2, one line naming the pointer.
+printf '%s' '{"objects":[{"id":"x","polygon":[[0.1,0.1],[0.2,0.1],[0.15,0.12],[0.2,0.2],[0.1,0.2]],"height":0.02}]}' > "$work/bad.json"
+"$pushmog" plan "$work/bad.json" > /dev/null 2> "$work/err.txt"
+check "non-convex exits 2" test $? -eq 2
+check "non-convex names the field" grep -q '/objects/0/polygon' "$work/err.txt"
+printf '{"objects": [' > "$work/truncated.json"
+"$pushmog" plan "$work/truncated.json" > /dev/null 2> "$work/err.txt"
+check "truncated exits 2" test $? -eq 2
+"$pushmog" plan "$work/missing.json" > /dev/null 2> "$work/err.txt"
+check "missing file exits 1" test $? -eq 1
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
