@@ -9,5 +9,5 @@ pushmog_unit_test(planner_property_test planner_property_test.cpp)
 pushmog_unit_test(scene_generator_test scene_generator_test.cpp)
 pushmog_unit_test(api_test api_test.cpp)
 target_link_libraries(api_test PRIVATE pushmog_api)
-# The wire contract's worked example (a copy of shared/examples), read by the tests.
-target_compile_definitions(api_test PRIVATE PUSHMOG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tests/data/examples")
+# The wire contract's worked example (tests/data holds a copy of shared/examples).
+target_compile_definitions(api_test PRIVATE PUSHMOG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tests/data")
