@@ -37,4 +37,12 @@ ConvexPolygon closing_region(const Gripper& gripper, const JawPose& pose) {
   return ConvexPolygon::rectangle(pose.center, pose.axis, 0.5 * pose.opening, 0.5 * gripper.pad_width);
 }
 
+bool pads_sweep_overlaps(const Gripper& gripper, const JawPose& pose, Vec2 displacement,
+                         const ConvexPolygon& obstacle, double tolerance) {
+  for (const ConvexPolygon& pad : pad_polygons(gripper, pose)) {
+    if (sweep_overlaps(pad, displacement, obstacle, tolerance)) return true;
+  }
+  return false;
+}
+
 }  // namespace pushmog::planner

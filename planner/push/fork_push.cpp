@@ -121,6 +121,16 @@ DirectionTrial try_direction(const World& world, int object, Vec2 target, std::s
     if (trial.rests_on_group) trial.outcome = PushOutcome::already_close;
     return trial;
   }
+  // The travel limits above make these sweeps clear; checking the emitted push itself keeps
+  // the promise local to what is returned.
+  for (int j : near) {
+    if (j == object) continue;
+    const ConvexPolygon& other = world.polygon(j);
+    if (sweep_overlaps(poly, u * limit, other) ||
+        pads_sweep_overlaps(gripper, jaws, u * (params.approach + limit), other)) {
+      return trial;
+    }
+  }
   trial.outcome = PushOutcome::pushed;
   trial.step.object = object;
   trial.step.start = start;

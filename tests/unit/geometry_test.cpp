@@ -376,6 +376,21 @@ TEST(Gripper, PadsAlongARotatedAxis) {
   EXPECT_NEAR(rhi, c + 0.0425, 1e-15);
 }
 
+TEST(Gripper, PadsSweepHitsWhatLiesInEitherPadsPath) {
+  const Gripper g;
+  // Push-opening jaws across y, carried 50 mm along +x: each pad sweeps a 72 mm x 8 mm band.
+  const JawPose pose{{0.0, 0.0}, kPi / 2, g.push_opening()};
+  const Vec2 path{0.05, 0.0};
+  const double inner = 0.5 * g.push_opening();
+  // In the +y pad's band, ahead of the pad: hit.
+  EXPECT_TRUE(pads_sweep_overlaps(g, pose, path, box(0.04, inner + 0.002, 0.05, inner + 0.004)));
+  // Between the pads (where the pushed object rides): no pad touches it.
+  EXPECT_FALSE(pads_sweep_overlaps(g, pose, path, box(0.02, -inner + 0.001, 0.03, inner - 0.001)));
+  // Beyond where the path ends: clear; a path 10 mm longer reaches it.
+  EXPECT_FALSE(pads_sweep_overlaps(g, pose, path, box(0.062, -0.02, 0.07, -inner - 0.001)));
+  EXPECT_TRUE(pads_sweep_overlaps(g, pose, path + Vec2{0.01, 0.0}, box(0.062, -0.02, 0.07, -inner - 0.001)));
+}
+
 TEST(Angles, NormalizeAxis) {
   EXPECT_DOUBLE_EQ(normalize_axis(0.0), 0.0);
   EXPECT_DOUBLE_EQ(normalize_axis(kPi / 4), kPi / 4);

@@ -33,5 +33,9 @@ struct JawPose {
 std::array<ConvexPolygon, 2> pad_polygons(const Gripper& gripper, const JawPose& pose);
 // The rectangle between the pads' inner faces, as wide as the pads: what closing sweeps.
 ConvexPolygon closing_region(const Gripper& gripper, const JawPose& pose);
+// Whether either pad, carried from `pose` along the straight path `displacement` (the jaws
+// neither opening nor turning), overlaps `obstacle` anywhere on the way.
+bool pads_sweep_overlaps(const Gripper& gripper, const JawPose& pose, Vec2 displacement,
+                         const ConvexPolygon& obstacle, double tolerance = kOverlapTolerance);
 
 }  // namespace pushmog::planner
