@@ -22,6 +22,16 @@ double normalize_angle(double angle) {
   return a;
 }
 
+std::string_view to_string(PolygonDefect defect) {
+  switch (defect) {
+    case PolygonDefect::too_few_vertices: return "too_few_vertices";
+    case PolygonDefect::not_finite: return "not_finite";
+    case PolygonDefect::self_intersecting: return "self_intersecting";
+    case PolygonDefect::not_convex: return "not_convex";
+  }
+  return "unknown";
+}
+
 void Aabb::expand(Vec2 p) {
   min.x = std::min(min.x, p.x);
   min.y = std::min(min.y, p.y);

@@ -15,6 +15,7 @@
 #include "pushmog/api/scene_request.hpp"
 #include "pushmog/planner/policy.hpp"
 #include "pushmog/planner/scene_generator.hpp"
+#include "scene_builders.hpp"
 
 namespace pushmog::api {
 
@@ -27,6 +28,7 @@ namespace {
 using Json = nlohmann::json;
 using Problems = std::vector<FieldError>;
 using planner::Vec2;
+using testing::example_plan;
 
 std::string read_file(const std::string& path) {
   std::ifstream file(path);
@@ -552,44 +554,6 @@ TEST(Validation, ProblemListIsCapped) {
 // ---------------------------------------------------------------------------------------
 // Plan -> JSON
 
-// The example plan, as planner types.
-planner::Plan example_plan() {
-  planner::Plan plan;
-  plan.policy = planner::Policy::push_mog;
-  plan.clusters = {{0, {0, 1}, 0.062}, {1, {2}, 0.030941}};
-  planner::PushStep push;
-  push.cluster = 0;
-  push.object = 1;
-  push.start = {0.298, 0.2};
-  push.end = {0.266, 0.2};
-  push.jaw_axis = std::numbers::pi / 2;
-  push.jaw_opening = 0.0255;
-  push.contact_travel = 0.005;
-  push.object_travel = 0.027;
-  push.object_pose_after = {{0.2374567, 0.2}, -1e-12};
-  planner::GraspStep first;
-  first.cluster = 0;
-  first.objects = {0, 1};
-  first.center = {0.22, 0.2};
-  first.jaw_axis = 0.0;
-  first.jaw_opening = 0.085;
-  first.expected_count = 2;
-  first.robustness = 0.875;
-  first.closed_width = 0.062;
-  planner::GraspStep second;
-  second.cluster = 1;
-  second.objects = {2};
-  second.center = {0.452676, 0.304255};
-  second.jaw_axis = 1.6506264;
-  second.jaw_opening = 0.085;
-  second.expected_count = 1;
-  second.robustness = 1.0;
-  second.closed_width = 0.030941;
-  plan.steps = {push, first, second};
-  plan.metrics = {2, 1, 2, 1.5, 0};
-  return plan;
-}
-
 // Every field of `expected` is in `actual` with the same value; `actual` may have more.
 void expect_contains(const nlohmann::ordered_json& actual, const Json& expected, const std::string& at) {
   if (expected.is_object()) {
@@ -640,7 +604,13 @@ TEST(PlanJson, FieldOrderFollowsTheContract) {
 
 TEST(PlanJson, NumbersAreRoundedToMicroUnits) {
   const SceneRequest request = parse_scene_request_text(kSceneText);
-  const auto json = plan_to_json(request.scene, example_plan(), {0.40000049, false});
+  planner::Plan plan = example_plan();
+  // Values a hair off the micro-unit grid, as the planner computes them.
+  auto& push = std::get<planner::PushStep>(plan.steps[0]);
+  push.jaw_axis = std::numbers::pi / 2;
+  push.object_pose_after = {{0.2374567, 0.2}, -1e-12};
+  std::get<planner::GraspStep>(plan.steps[2]).jaw_axis = 1.6506264;
+  const auto json = plan_to_json(request.scene, plan, {0.40000049, false});
   EXPECT_EQ(json["steps"][0]["jaw_axis"].get<double>(), 1.570796);
   EXPECT_EQ(json["steps"][0]["object_pose_after"]["position"][0].get<double>(), 0.237457);
   EXPECT_EQ(json["steps"][2]["jaw_axis"].get<double>(), 1.650626);

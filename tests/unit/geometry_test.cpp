@@ -16,15 +16,7 @@ namespace pushmog::planner {
 
 // Readable defect names in failure messages (found by argument-dependent lookup, so it must be
 // in the enum's namespace, not the anonymous one).
-void PrintTo(PolygonDefect defect, std::ostream* out) {
-  switch (defect) {
-    case PolygonDefect::too_few_vertices: *out << "too_few_vertices"; return;
-    case PolygonDefect::not_finite: *out << "not_finite"; return;
-    case PolygonDefect::self_intersecting: *out << "self_intersecting"; return;
-    case PolygonDefect::not_convex: *out << "not_convex"; return;
-  }
-  *out << "PolygonDefect(" << static_cast<int>(defect) << ")";
-}
+void PrintTo(PolygonDefect defect, std::ostream* out) { *out << to_string(defect); }
 
 namespace {
 

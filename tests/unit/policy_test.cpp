@@ -8,6 +8,7 @@
 #include "scene_builders.hpp"
 
 using namespace pushmog::planner;
+using pushmog::testing::example_plan;
 using pushmog::testing::example_scene;
 using pushmog::testing::plan_violations;
 using pushmog::testing::scene_of;
@@ -19,37 +20,6 @@ PlanOptions with_policy(Policy p) {
   PlanOptions o;
   o.policy = p;
   return o;
-}
-
-// shared/examples/plan-small.json, transcribed.
-Plan example_plan() {
-  Plan p;
-  p.policy = Policy::push_mog;
-  p.clusters = {{0, {0, 1}, 0.062}, {1, {2}, 0.0}};
-  PushStep push;
-  push.cluster = 0;
-  push.object = 1;
-  push.start = {0.298, 0.2};
-  push.end = {0.266, 0.2};
-  push.jaw_axis = std::numbers::pi / 2;
-  push.jaw_opening = 0.0255;
-  GraspStep g0;
-  g0.cluster = 0;
-  g0.objects = {0, 1};
-  g0.center = {0.22, 0.2};
-  g0.jaw_axis = 0.0;
-  g0.jaw_opening = 0.085;
-  g0.expected_count = 2;
-  GraspStep g1;
-  g1.cluster = 1;
-  g1.objects = {2};
-  g1.center = {0.452676, 0.304255};
-  g1.jaw_axis = 1.650626;
-  g1.jaw_opening = 0.085;
-  g1.expected_count = 1;
-  p.steps = {push, g0, g1};
-  p.metrics = {2, 1, 2, 1.5, 0};
-  return p;
 }
 
 }  // namespace

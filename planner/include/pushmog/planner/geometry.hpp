@@ -11,6 +11,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace pushmog::planner {
@@ -66,6 +67,8 @@ enum class PolygonDefect {
   self_intersecting,  // two non-adjacent edges meet
   not_convex,         // simple but with a reflex vertex
 };
+
+std::string_view to_string(PolygonDefect defect);
 
 class InvalidPolygon : public std::invalid_argument {
  public:
