@@ -3,5 +3,5 @@
 # plan a generated 34-object scene and print the plan as JSON.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/build.sh"
+"$root/scripts/build.sh" >&2  # progress on stderr, the plan alone on stdout
 exec "$root/build/clients/cli/pushmog" demo "$@"

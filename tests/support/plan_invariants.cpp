@@ -162,6 +162,11 @@ std::vector<std::string> plan_violations(const Scene& scene, const PlanOptions& 
         }
       }
       now[o] = now[o].translated(moved);
+      for (std::size_t j = 0; j < n; ++j) {
+        if (present[j] && static_cast<int>(j) != o && exact_overlap(now[o], now[j])) {
+          bad.push_back(fmt("pushed object ends overlapping another", step, std::to_string(j)));
+        }
+      }
       if (!inside_box(now[o], scene.workspace.min, scene.workspace.max)) {
         bad.push_back(fmt("pushed object leaves the workspace", step, ""));
       }

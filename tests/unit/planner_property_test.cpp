@@ -62,9 +62,7 @@ Tally check_policy(Policy policy, std::uint64_t scenes) {
     if (policy == Policy::sog) {
       EXPECT_EQ(plan.metrics.trips, static_cast<int>(c.scene.objects.size()));
     }
-    if (seed % 10 == 0) {
-      EXPECT_TRUE(same_plan(plan, make_plan(c.scene, c.options))) << "seed " << seed << " is not deterministic";
-    }
+    EXPECT_TRUE(same_plan(plan, make_plan(c.scene, c.options))) << "seed " << seed << " is not deterministic";
     t.opt += plan.metrics.expected_opt;
     t.pushes += plan.metrics.pushes;
     t.infeasible += plan.metrics.infeasible_grasps;
