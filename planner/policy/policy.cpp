@@ -188,24 +188,29 @@ std::vector<std::vector<int>> clusters_for(const Scene& scene, const PlanOptions
   return clusters;
 }
 
-}  // namespace
+std::vector<Cluster> numbered(const std::vector<std::vector<int>>& members, std::span<const double> d_star) {
+  std::vector<Cluster> clusters;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    Cluster c{static_cast<int>(k), members[k], 0.0};
+    for (int o : c.objects) c.grasp_diameter += d_star[static_cast<std::size_t>(o)];
+    clusters.push_back(std::move(c));
+  }
+  return clusters;
+}
 
-Plan make_plan(const Scene& scene, const PlanOptions& options) {
-  options.validate();
-  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}, {}};
-  p.plan.policy = options.policy;
-  const auto clusters = clusters_for(scene, options, p.d_star);
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
-    const int id = static_cast<int>(k);
-    Cluster cluster{id, clusters[k], 0.0};
-    for (int o : cluster.objects) cluster.grasp_diameter += p.d_star[static_cast<std::size_t>(o)];
-    p.plan.clusters.push_back(cluster);
-    if (options.policy == Policy::push_mog && cluster.objects.size() > 1) {
-      p.push_and_grasp(cluster.objects, id);
+// Works through the clusters in order (pushing first when `push` is set), then the deferred
+// objects, and fills in the metrics.
+Plan run(Planner& p, std::vector<Cluster> clusters, bool push, const Interrupt& interrupt) {
+  p.plan.clusters = std::move(clusters);
+  for (const Cluster& cluster : p.plan.clusters) {
+    if (interrupt && interrupt()) throw PlanningInterrupted();
+    if (push && cluster.objects.size() > 1) {
+      p.push_and_grasp(cluster.objects, cluster.id);
     } else {
-      p.grasp_all(cluster.objects, id);
+      p.grasp_all(cluster.objects, cluster.id);
     }
   }
+  if (interrupt && interrupt()) throw PlanningInterrupted();
   p.grasp_deferred();
   PlanMetrics& m = p.plan.metrics;
   m.clusters = static_cast<int>(p.plan.clusters.size());
@@ -222,6 +227,49 @@ Plan make_plan(const Scene& scene, const PlanOptions& options) {
   }
   m.expected_opt = m.trips > 0 ? static_cast<double>(lifted) / m.trips : 0.0;
   return std::move(p.plan);
+}
+
+}  // namespace
+
+std::vector<Cluster> plan_clusters(const Scene& scene, const PlanOptions& options) {
+  options.validate();
+  const std::vector<double> d_star = minimum_grasp_diameters(scene);
+  return numbered(clusters_for(scene, options, d_star), d_star);
+}
+
+Plan make_plan(const Scene& scene, const PlanOptions& options, const Interrupt& interrupt) {
+  options.validate();
+  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}, {}};
+  p.plan.policy = options.policy;
+  auto clusters = numbered(clusters_for(scene, options, p.d_star), p.d_star);
+  return run(p, std::move(clusters), options.policy == Policy::push_mog, interrupt);
+}
+
+Plan plan_grasps(const Scene& scene, const std::vector<std::vector<int>>& clusters, const PlanOptions& options,
+                 const Interrupt& interrupt) {
+  options.validate();
+  std::vector<int> owner(scene.objects.size(), -1);
+  std::vector<std::vector<int>> members = clusters;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const std::string name = "clusters[" + std::to_string(k) + "]";
+    if (members[k].empty()) throw std::invalid_argument(name + ": must name at least one object");
+    for (int o : members[k]) {
+      if (o < 0 || static_cast<std::size_t>(o) >= scene.objects.size()) {
+        throw std::invalid_argument(name + ": object index " + std::to_string(o) + " is not in the scene");
+      }
+      int& first = owner[static_cast<std::size_t>(o)];
+      if (first >= 0) {
+        throw std::invalid_argument(name + ": object '" + scene.objects[static_cast<std::size_t>(o)].id +
+                                    "' is already in clusters[" + std::to_string(first) + "]");
+      }
+      first = static_cast<int>(k);
+    }
+    std::sort(members[k].begin(), members[k].end());
+  }
+  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}, {}};
+  p.plan.policy = options.policy;
+  // Objects in no cluster stay on the table, obstacles that the grasps must clear.
+  return run(p, numbered(members, p.d_star), false, interrupt);
 }
 
 PredictedScenes predict_scenes(const Scene& scene, const Plan& plan) {

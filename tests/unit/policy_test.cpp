@@ -186,3 +186,40 @@ TEST(Scene, OverlapsDuplicatesAndStrayObjectsAreAllReported) {
     EXPECT_NE(e.defects()[0].message.find("overlaps object 'a'"), std::string::npos);
   }
 }
+
+TEST(Policy, PlanClustersAreTheClustersThePlanWorksThrough) {
+  const Scene s = example_scene();
+  const auto clusters = plan_clusters(s, PlanOptions{});
+  const Plan p = make_plan(s, PlanOptions{});
+  ASSERT_EQ(clusters.size(), p.clusters.size());
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    EXPECT_EQ(clusters[k].id, p.clusters[k].id);
+    EXPECT_EQ(clusters[k].objects, p.clusters[k].objects);
+    EXPECT_EQ(clusters[k].grasp_diameter, p.clusters[k].grasp_diameter);
+  }
+  EXPECT_EQ(plan_clusters(s, with_policy(Policy::sog)).size(), 3u);
+}
+
+TEST(Policy, PlanGraspsTakesTheGivenClustersWithoutPushing) {
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.232, 0.2}, 0.03),
+                            square("c", {0.4, 0.2}, 0.03)});
+  const Plan p = plan_grasps(s, {{1, 0}, {2}}, PlanOptions{});
+  EXPECT_TRUE(plan_violations(s, PlanOptions{}, p).empty());
+  EXPECT_EQ(p.metrics.pushes, 0);
+  ASSERT_EQ(p.steps.size(), 2u);
+  EXPECT_EQ(std::get<GraspStep>(p.steps[0]).objects, (std::vector<int>{0, 1}));
+  // Objects left out of every cluster stay on the table, and the grasps keep clear of them.
+  const Plan partial = plan_grasps(s, {{2}}, PlanOptions{});
+  EXPECT_EQ(partial.metrics.trips, 1);
+  EXPECT_THROW(plan_grasps(s, {{0}, {0}}, PlanOptions{}), std::invalid_argument);
+  EXPECT_THROW(plan_grasps(s, {{}}, PlanOptions{}), std::invalid_argument);
+  EXPECT_THROW(plan_grasps(s, {{7}}, PlanOptions{}), std::invalid_argument);
+}
+
+TEST(Policy, AnInterruptStopsPlanningBetweenClusters) {
+  const Scene s = example_scene();
+  int polls = 0;
+  EXPECT_THROW(make_plan(s, PlanOptions{}, [&] { return ++polls > 1; }), PlanningInterrupted);
+  EXPECT_EQ(polls, 2);
+  EXPECT_NO_THROW(make_plan(s, PlanOptions{}, [] { return false; }));
+}

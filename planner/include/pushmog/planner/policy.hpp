@@ -1,6 +1,8 @@
 // The whole plan for a scene under one policy: clusters, pushes, grasps.
 #pragma once
 
+#include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "pushmog/planner/params.hpp"
@@ -9,10 +11,29 @@
 
 namespace pushmog::planner {
 
+// Polled between clusters: returning true stops planning with PlanningInterrupted. This is how
+// a caller at the edge enforces a deadline without the planner reading a clock.
+using Interrupt = std::function<bool()>;
+
+class PlanningInterrupted : public std::runtime_error {
+ public:
+  PlanningInterrupted() : std::runtime_error("planning interrupted") {}
+};
+
+// The clusters a plan would work through, in execution order, with ids and summed d*: Alg. 2
+// for mog and push-mog (bigger clusters first), one object each for sog.
+std::vector<Cluster> plan_clusters(const Scene& scene, const PlanOptions& options);
+
 // sog: one best single-object grasp per object. mog: clusters grasped where they lie. push-mog:
 // clusters, fork pushes toward each cluster's central object, then grasps over the predicted
 // poses. Pure and deterministic: the same scene and options give the same plan.
-Plan make_plan(const Scene& scene, const PlanOptions& options);
+Plan make_plan(const Scene& scene, const PlanOptions& options, const Interrupt& interrupt = {});
+
+// The grasp stage alone, for clusters the caller chose (object indices; each object in at most
+// one cluster), at the poses the scene gives: no pushes, whatever the policy. Throws
+// std::invalid_argument naming a cluster that is empty or names a missing or repeated object.
+Plan plan_grasps(const Scene& scene, const std::vector<std::vector<int>>& clusters, const PlanOptions& options,
+                 const Interrupt& interrupt = {});
 
 // Object poses after each step: poses[k][i] is object i after step k, or nullopt-like
 // `removed[k][i] == true` once a grasp has taken it. Replays the plan's own predictions.
