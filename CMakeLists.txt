@@ -18,9 +18,15 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's cpp-httplib is a compiled library: always link through pkg-config so that its
+# OpenSSL/zlib/brotli defines (which change class layouts) match.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_subdirectory(planner)
 add_subdirectory(api)
+add_subdirectory(server)
 add_subdirectory(clients)
 
 if(PUSHMOG_BUILD_TESTS OR PUSHMOG_BUILD_BENCHMARKS)

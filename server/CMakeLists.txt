@@ -1,0 +1,1 @@
+# pushmog-server: the planning service (cpp-httplib routes over the api/ contract).
