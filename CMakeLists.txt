@@ -22,7 +22,6 @@ find_package(PkgConfig REQUIRED)
 # Debian's cpp-httplib is a compiled library: always link through pkg-config so that its
 # OpenSSL/zlib/brotli defines (which change class layouts) match.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_subdirectory(planner)
 add_subdirectory(api)
