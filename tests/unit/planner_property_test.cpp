@@ -2,6 +2,8 @@
 // (tests/support/plan_invariants.cpp, exact geometry) on scenes the planner was not tuned on.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <random>
 
 #include "plan_invariants.hpp"
@@ -143,4 +145,23 @@ TEST(PlannerProperties, ADifferentSeedStillGivesAValidPlan) {
     const Plan p = make_plan(c.scene, c.options);
     EXPECT_TRUE(plan_violations(c.scene, c.options, p).empty());
   }
+}
+
+// Memory, unlike time, is a property of the algorithm: a 10,000-object plan must not build
+// anything quadratic (a distance matrix alone would be 800 MB).
+TEST(PlannerProperties, TenThousandObjectsPlanInBoundedMemory) {
+  SceneGeneratorParams g;
+  g.objects = 10000;
+  g.seed = 99;
+  const Scene s = generate_scene(g);
+  const Plan p = make_plan(s, PlanOptions{});
+  int grasped = 0;
+  for (const Step& step : p.steps) {
+    if (const auto* grasp = std::get_if<GraspStep>(&step)) grasped += static_cast<int>(grasp->objects.size());
+  }
+  EXPECT_EQ(grasped, 10000);
+  EXPECT_GT(p.metrics.expected_opt, 1.3);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "peak resident set in KiB";
 }
