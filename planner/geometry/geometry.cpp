@@ -77,12 +77,6 @@ bool nearly_collinear(Vec2 a, Vec2 b, Vec2 c) {
 
 bool is_straight(Vec2 a, Vec2 b, Vec2 c) { return nearly_collinear(a, b, c) && dot(b - a, c - b) > 0.0; }
 
-std::string vertex_message(const char* what, std::size_t vertex) {
-  std::ostringstream out;
-  out << what << " (vertex " << vertex << ")";
-  return out.str();
-}
-
 }  // namespace
 
 ConvexPolygon::ConvexPolygon(std::vector<Vec2> ccw_vertices) : vertices_(std::move(ccw_vertices)) {
@@ -104,7 +98,7 @@ ConvexPolygon::ConvexPolygon(std::vector<Vec2> ccw_vertices) : vertices_(std::mo
 ConvexPolygon ConvexPolygon::from_points(std::span<const Vec2> points) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y)) {
-      throw InvalidPolygon(PolygonDefect::not_finite, i, vertex_message("not a finite number", i));
+      throw InvalidPolygon(PolygonDefect::not_finite, i, "not a finite number (vertex " + std::to_string(i) + ")");
     }
   }
   // Keep the caller's indices alongside so that errors name the vertex the caller sent.
@@ -148,7 +142,7 @@ ConvexPolygon ConvexPolygon::from_points(std::span<const Vec2> points) {
   for (std::size_t i = 0, n = v.size(); i < n; ++i) {
     if (cross(v[i] - v[(i + n - 1) % n], v[(i + 1) % n] - v[i]) < 0.0) {
       throw InvalidPolygon(PolygonDefect::not_convex, index[i],
-                           vertex_message("not convex: reflex", index[i]));
+                           "not convex (reflex vertex " + std::to_string(index[i]) + ")");
     }
   }
   return ConvexPolygon(std::move(v));
