@@ -25,3 +25,21 @@ if(PUSHMOG_BUILD_TESTS)
            ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli_test PROPERTIES TIMEOUT 120)
 endif()
+
+# Black-box tests of the real pushmog-server on a free loopback port (bash, curl, jq; the
+# contract test also node and npm). Registered only once the server target exists.
+if(PUSHMOG_BUILD_TESTS AND TARGET pushmog-server)
+  set(pushmog_itest_dir ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+  foreach(pushmog_itest IN ITEMS routes cli_equivalence bad_input concurrency)
+    add_test(NAME integration_${pushmog_itest}
+             COMMAND ${pushmog_itest_dir}/${pushmog_itest}_test.sh $<TARGET_FILE:pushmog-server>
+                     $<TARGET_FILE:pushmog> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+    set_tests_properties(integration_${pushmog_itest} PROPERTIES TIMEOUT 300 LABELS integration)
+  endforeach()
+  # npm ci installs the pinned validators (contract/package-lock.json) once into the build tree.
+  add_test(NAME integration_contract
+           COMMAND ${pushmog_itest_dir}/contract_test.sh $<TARGET_FILE:pushmog-server>
+                   $<TARGET_FILE:pushmog> ${CMAKE_CURRENT_SOURCE_DIR}/data
+                   ${CMAKE_CURRENT_BINARY_DIR}/integration/contract-node)
+  set_tests_properties(integration_contract PROPERTIES TIMEOUT 600 LABELS "integration;contract")
+endif()

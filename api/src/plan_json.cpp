@@ -13,30 +13,24 @@ using Json = nlohmann::ordered_json;
 using detail::wire_number;
 using detail::wire_point;
 
+// Objects are written by their ids in the scene the plan was made for.
 class PlanWriter {
  public:
-  PlanWriter(const planner::Scene& scene, const planner::Plan& plan)
-      : scene_(scene), plan_(plan) {}
+  explicit PlanWriter(const planner::Scene& scene) : scene_(scene) {}
 
-  Json write(const PlanOutput& output) const {
-    Json clusters = Json::array();
-    for (const planner::Cluster& cluster : plan_.clusters) {
-      clusters.push_back({{"id", cluster.id},
-                          {"objects", ids(cluster.objects)},
-                          {"grasp_diameter", wire_number(cluster.grasp_diameter)}});
-    }
+  Json write(const planner::Plan& plan, const PlanOutput& output) const {
     Json steps = Json::array();
     const planner::PredictedScenes predicted =
-        output.predicted_scenes ? planner::predict_scenes(scene_, plan_) : planner::PredictedScenes{};
-    for (std::size_t k = 0; k < plan_.steps.size(); ++k) {
-      Json step = std::visit([this](const auto& s) { return step_json(s); }, plan_.steps[k]);
+        output.predicted_scenes ? planner::predict_scenes(scene_, plan) : planner::PredictedScenes{};
+    for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+      Json step = std::visit([this](const auto& s) { return step_json(s); }, plan.steps[k]);
       if (output.predicted_scenes) step["scene_after"] = scene_after(predicted, k);
       steps.push_back(std::move(step));
     }
-    const planner::PlanMetrics& m = plan_.metrics;
+    const planner::PlanMetrics& m = plan.metrics;
     return {
-        {"policy", std::string(planner::to_string(plan_.policy))},
-        {"clusters", std::move(clusters)},
+        {"policy", std::string(planner::to_string(plan.policy))},
+        {"clusters", clusters_json(plan.clusters)},
         {"steps", std::move(steps)},
         {"metrics",
          {{"clusters", m.clusters},
@@ -48,9 +42,45 @@ class PlanWriter {
     };
   }
 
+  Json write_clusters(planner::Policy policy, const std::vector<planner::Cluster>& clusters,
+                      double planning_ms) const {
+    return {
+        {"policy", std::string(planner::to_string(policy))},
+        {"clusters", clusters_json(clusters)},
+        {"metrics", {{"clusters", clusters.size()}, {"planning_ms", wire_number(planning_ms)}}},
+    };
+  }
+
+  Json write_pushes(planner::Policy policy, const planner::Plan& plan, double planning_ms) const {
+    Json pushes = Json::array();
+    for (const planner::Step& step : plan.steps) {
+      if (const auto* push = std::get_if<planner::PushStep>(&step)) pushes.push_back(step_json(*push));
+    }
+    const std::size_t push_count = pushes.size();
+    return {
+        {"policy", std::string(planner::to_string(policy))},
+        {"clusters", clusters_json(plan.clusters)},
+        {"pushes", std::move(pushes)},
+        {"metrics",
+         {{"clusters", plan.clusters.size()},
+          {"pushes", push_count},
+          {"planning_ms", wire_number(planning_ms)}}},
+    };
+  }
+
  private:
   const std::string& id(int object) const {
     return scene_.objects.at(static_cast<std::size_t>(object)).id;
+  }
+
+  Json clusters_json(const std::vector<planner::Cluster>& clusters) const {
+    Json json = Json::array();
+    for (const planner::Cluster& cluster : clusters) {
+      json.push_back({{"id", cluster.id},
+                      {"objects", ids(cluster.objects)},
+                      {"grasp_diameter", wire_number(cluster.grasp_diameter)}});
+    }
+    return json;
   }
 
   Json ids(const std::vector<int>& objects) const {
@@ -105,13 +135,22 @@ class PlanWriter {
   }
 
   const planner::Scene& scene_;
-  const planner::Plan& plan_;
 };
 
 }  // namespace
 
 Json plan_to_json(const planner::Scene& scene, const planner::Plan& plan, const PlanOutput& output) {
-  return PlanWriter(scene, plan).write(output);
+  return PlanWriter(scene).write(plan, output);
+}
+
+Json clusters_to_json(const planner::Scene& scene, planner::Policy policy,
+                      const std::vector<planner::Cluster>& clusters, double planning_ms) {
+  return PlanWriter(scene).write_clusters(policy, clusters, planning_ms);
+}
+
+Json pushes_to_json(const planner::Scene& scene, planner::Policy policy, const planner::Plan& plan,
+                    double planning_ms) {
+  return PlanWriter(scene).write_pushes(policy, plan, planning_ms);
 }
 
 }  // namespace pushmog::api

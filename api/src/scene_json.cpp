@@ -68,6 +68,7 @@ Json scene_request_to_json(const SceneRequest& request) {
   };
   Json options = options_json(request.options, request.predicted_scenes);
   if (!options.empty()) json["options"] = std::move(options);
+  if (request.deadline) json["deadline_ms"] = request.deadline->count();
   return json;
 }
 

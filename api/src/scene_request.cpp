@@ -5,6 +5,7 @@
 #include "pushmog/api/scene_request.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -16,34 +17,19 @@
 #include <vector>
 
 #include "option_fields.hpp"
+#include "problems.hpp"
 #include "pushmog/api/errors.hpp"
 #include "pushmog/api/json_text.hpp"
 #include "pushmog/planner/geometry.hpp"
+#include "scene_reader.hpp"
 
 namespace pushmog::api {
 namespace {
 
 using Json = nlohmann::json;
+using detail::child;
+using detail::Problems;
 using planner::Vec2;
-
-// RFC 6901: "~" and "/" inside a key are written "~0" and "~1".
-std::string child(const std::string& pointer, std::string_view key) {
-  std::string result = pointer + "/";
-  for (const char c : key) {
-    if (c == '~') {
-      result += "~0";
-    } else if (c == '/') {
-      result += "~1";
-    } else {
-      result += c;
-    }
-  }
-  return result;
-}
-
-std::string child(const std::string& pointer, std::size_t index) {
-  return pointer + "/" + std::to_string(index);
-}
 
 // Shortest text that reads back as the same double.
 std::string format_number(double value) {
@@ -51,28 +37,6 @@ std::string format_number(double value) {
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
 }
-
-class Problems {
- public:
-  explicit Problems(std::size_t cap) : cap_(cap) {}
-
-  void add(std::string pointer, std::string message) {
-    if (errors_.size() < cap_) {
-      errors_.push_back({std::move(pointer), std::move(message)});
-    } else {
-      ++omitted_;
-    }
-  }
-  std::size_t count() const { return errors_.size() + omitted_; }
-  void throw_if_any() {
-    if (count() > 0) throw ValidationError(std::move(errors_), omitted_);
-  }
-
- private:
-  std::size_t cap_;
-  std::vector<FieldError> errors_;
-  std::size_t omitted_ = 0;
-};
 
 // One object that passed the api's own checks, remembered with its index in the request.
 struct ReadObject {
@@ -83,15 +47,15 @@ struct ReadObject {
 
 class RequestReader {
  public:
-  explicit RequestReader(const Limits& limits) : limits_(limits), problems_(limits.max_problems) {}
+  RequestReader(const Limits& limits, Problems& problems) : limits_(limits), problems_(problems) {}
 
-  SceneRequest read(const Json& request) {
+  SceneRequest read(const Json& request, std::initializer_list<std::string_view> extra_fields) {
     if (!request.is_object()) {
       problems_.add("", "must be an object");
       problems_.throw_if_any();
     }
-    reject_unknown(request, "",
-                   {"objects", "gripper", "workspace", "bin", "policy", "options"});
+    reject_unknown(request, "", {"objects", "gripper", "workspace", "bin", "policy", "options", "deadline_ms"},
+                   extra_fields);
     SceneRequest result;
     const std::optional<std::vector<ReadObject>> objects = read_objects(request);
     // Objects in the request, valid or not (set only when `objects` is a usable array).
@@ -115,12 +79,12 @@ class RequestReader {
     // The planner's own rules run only on parameters that passed the api's, so that one
     // mistake is not reported twice.
     if (problems_.count() == problems_before_parameters) check_with_planner(result.options);
+    if (const Json* value = member(request, "deadline_ms")) result.deadline = read_deadline(*value);
 
     if (objects && workspace_valid) {
       const bool workspace_given = member(request, "workspace") != nullptr;
       result.scene = build(*objects, object_count, workspace, workspace_given, bin);
     }
-    problems_.throw_if_any();
     return result;
   }
 
@@ -131,10 +95,12 @@ class RequestReader {
   }
 
   void reject_unknown(const Json& object, const std::string& pointer,
-                      std::initializer_list<std::string_view> known) {
+                      std::initializer_list<std::string_view> known,
+                      std::initializer_list<std::string_view> also_known = {}) {
     for (const auto& [key, value] : object.items()) {
       bool is_known = false;
       for (const std::string_view name : known) is_known = is_known || key == name;
+      for (const std::string_view name : also_known) is_known = is_known || key == name;
       if (!is_known) problems_.add(child(pointer, key), "unknown field");
     }
   }
@@ -381,6 +347,21 @@ class RequestReader {
     }
   }
 
+  std::optional<std::chrono::milliseconds> read_deadline(const Json& value) {
+    const std::int64_t max = limits_.max_deadline_ms;
+    // Text gives non-negative integers as unsigned; a value built in code may hold a signed one.
+    const bool in_range =
+        value.is_number_integer() &&
+        (value.is_number_unsigned() ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(max)
+                                    : value.get<std::int64_t>() <= max) &&
+        value.get<std::int64_t>() >= 1;
+    if (!in_range) {
+      problems_.add("/deadline_ms", "must be an integer in [1, " + std::to_string(max) + "] (milliseconds)");
+      return std::nullopt;
+    }
+    return std::chrono::milliseconds(value.get<std::int64_t>());
+  }
+
   void read_policy(const Json& value, planner::Policy& policy) {
     if (!value.is_string()) {
       problems_.add("/policy", "must be a string");
@@ -558,14 +539,26 @@ class RequestReader {
   }
 
   const Limits& limits_;
-  Problems problems_;
+  Problems& problems_;
   std::unordered_map<std::string, std::size_t> first_with_id_;
 };
 
 }  // namespace
 
+namespace detail {
+
+SceneRequest read_scene_request(const Json& request, const Limits& limits, Problems& problems,
+                                std::initializer_list<std::string_view> extra_fields) {
+  return RequestReader(limits, problems).read(request, extra_fields);
+}
+
+}  // namespace detail
+
 SceneRequest parse_scene_request(const Json& request, const Limits& limits) {
-  return RequestReader(limits).read(request);
+  Problems problems(limits.max_problems);
+  SceneRequest result = detail::read_scene_request(request, limits, problems);
+  problems.throw_if_any();
+  return result;
 }
 
 SceneRequest parse_scene_request_text(std::string_view text, const Limits& limits) {

@@ -42,7 +42,8 @@ void generate_scene_file(const GenerateCommand& command) {
   if (command.width && command.height) {
     params.workspace = planner::Workspace{{0.0, 0.0}, {*command.width, *command.height}};
   }
-  const api::SceneRequest request{generated_scene(params), {}, false};
+  api::SceneRequest request;
+  request.scene = generated_scene(params);
   write_text(command.output, api::scene_request_to_json(request).dump(kIndent) + "\n");
 }
 
@@ -56,7 +57,8 @@ void plan_scene_file(const PlanCommand& command) {
 void plan_demo_scene(const DemoCommand& command) {
   planner::SceneGeneratorParams params;
   params.objects = command.objects;
-  api::SceneRequest request{generated_scene(params), {}, false};
+  api::SceneRequest request;
+  request.scene = generated_scene(params);
   if (command.policy) request.options.policy = *command.policy;
   write_text("", plan_json(request).dump(kIndent) + "\n");
 }

@@ -11,3 +11,9 @@ pushmog_unit_test(api_test api_test.cpp)
 target_link_libraries(api_test PRIVATE pushmog_api)
 # The wire contract's worked example (tests/data holds a copy of shared/examples).
 target_compile_definitions(api_test PRIVATE PUSHMOG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+pushmog_unit_test(server_test server_test.cpp)
+target_link_libraries(server_test PRIVATE pushmog_server pushmog_openapi PkgConfig::HTTPLIB)
+target_compile_definitions(server_test PRIVATE PUSHMOG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                                               PUSHMOG_VERSION="${PROJECT_VERSION}")
+pushmog_unit_test(service_requests_test service_requests_test.cpp)
+target_link_libraries(service_requests_test PRIVATE pushmog_api)

@@ -683,7 +683,8 @@ TEST(SceneJson, OptionsThatDifferFromTheDefaultsRoundTrip) {
 TEST(SceneJson, GeneratedSceneReadsBackExactly) {
   planner::SceneGeneratorParams params;
   params.objects = 34;
-  const SceneRequest generated{planner::generate_scene(params), {}, false};
+  SceneRequest generated;
+  generated.scene = planner::generate_scene(params);
   const std::string text = scene_request_to_json(generated).dump(2);
   const SceneRequest reread = parse_scene_request_text(text);
   ASSERT_EQ(reread.scene.objects.size(), generated.scene.objects.size());

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace pushmog::api {
 
@@ -14,6 +15,7 @@ struct Limits {
   std::size_t max_problems = 1'000;      // problems listed in one ValidationError
   // options.predicted_scenes lists every object after every step: O(objects^2) output.
   std::size_t max_objects_with_predicted_scenes = 500;
+  std::int64_t max_deadline_ms = 600'000;  // ten minutes: longer is a client bug, not a budget
 };
 
 }  // namespace pushmog::api

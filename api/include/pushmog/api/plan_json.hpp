@@ -1,5 +1,8 @@
-// A plan in the wire contract (shared/examples/plan-small.json): clusters, steps, metrics.
+// A plan in the wire contract (shared/examples/plan-small.json): clusters, steps, metrics; and
+// the parts of one that POST /v1/clusters and POST /v1/pushes answer with.
 #pragma once
+
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,5 +22,15 @@ struct PlanOutput {
 // their unit (metres, radians, milliseconds).
 nlohmann::ordered_json plan_to_json(const planner::Scene& scene, const planner::Plan& plan,
                                     const PlanOutput& output);
+
+// {policy, clusters, metrics: {clusters, planning_ms}}, the clusters as plan_to_json writes them.
+nlohmann::ordered_json clusters_to_json(const planner::Scene& scene, planner::Policy policy,
+                                        const std::vector<planner::Cluster>& clusters, double planning_ms);
+
+// {policy, clusters, pushes, metrics: {clusters, pushes, planning_ms}}: the plan's clusters and
+// push steps as plan_to_json writes them, without its grasps. `policy` is the request's, which
+// chose the clusters; the pushes are planned as push-mog whatever it is.
+nlohmann::ordered_json pushes_to_json(const planner::Scene& scene, planner::Policy policy,
+                                      const planner::Plan& plan, double planning_ms);
 
 }  // namespace pushmog::api

@@ -1,7 +1,10 @@
-// A plan request on the wire (objects, gripper, workspace, bin, policy, options) to planner
-// types, validating every field. Units are SI: metres and radians, in the table frame.
+// A plan request on the wire (objects, gripper, workspace, bin, policy, options, deadline_ms)
+// to planner types, validating every field. Units are SI: metres and radians, in the table
+// frame; the deadline is in milliseconds.
 #pragma once
 
+#include <chrono>
+#include <optional>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +19,9 @@ struct SceneRequest {
   planner::Scene scene;
   planner::PlanOptions options;
   bool predicted_scenes = false;  // the plan carries the scene after each step
+  // How long the client will wait for the answer, counted by the server from the request's
+  // arrival; the planner itself never reads a clock.
+  std::optional<std::chrono::milliseconds> deadline;
 };
 
 // Everything but `objects` has a default: the Robotiq 2F-85 gripper, workspace [0, 0]..[0.6,

@@ -1,0 +1,32 @@
+// What pushmog-server is started with: the listener, the worker pool, the input limits and the
+// log level. main() fills it from flags and PUSHMOG_* environment variables.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "pushmog/api/limits.hpp"
+
+namespace pushmog::server {
+
+enum class LogLevel { error, warn, info, debug };
+
+std::optional<LogLevel> log_level_from_string(std::string_view text);
+std::string_view to_string(LogLevel level);
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: the system picks a free one (Server::bind returns it)
+  unsigned threads = 1;
+  std::size_t max_body_bytes = 8 * 1024 * 1024;
+  api::Limits limits;
+  LogLevel log_level = LogLevel::info;
+  // How long an idle keep-alive connection is kept. stop() waits for idle connections up to
+  // this long, so tests lower it.
+  std::chrono::seconds keep_alive_timeout{5};
+};
+
+}  // namespace pushmog::server

@@ -1,0 +1,59 @@
+// The service's Prometheus metrics: requests by route, method and status, a latency histogram
+// per route, the requests in flight and the build. Rendered as text exposition format 0.0.4.
+// Thread-safe: every request thread records into one registry.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <tuple>
+#include <vector>
+
+namespace pushmog::server {
+
+class MetricsRegistry {
+ public:
+  // Upper bounds of the latency buckets (seconds): from a fast health check to a huge scene.
+  static std::vector<double> default_buckets();
+
+  explicit MetricsRegistry(std::string version, std::vector<double> buckets = default_buckets());
+
+  // `route` and `method` must come from small fixed sets (route templates, known methods):
+  // every distinct label value is a time series kept for the life of the process.
+  void count_request(std::string_view route, std::string_view method, int status);
+  void observe_duration(std::string_view route, double seconds);
+  void request_started();
+  void request_finished();
+
+  std::string render() const;
+
+ private:
+  struct Histogram {
+    std::vector<std::uint64_t> counts;  // per bucket, not cumulative; one more for +Inf
+    double sum = 0.0;
+    std::uint64_t count = 0;
+  };
+
+  std::string version_;
+  std::vector<double> buckets_;
+  mutable std::mutex mutex_;
+  std::map<std::tuple<std::string, std::string, int>, std::uint64_t> requests_;
+  std::map<std::string, Histogram, std::less<>> durations_;
+  std::int64_t in_flight_ = 0;
+};
+
+// Counts a request in flight for the life of the guard.
+class InFlight {
+ public:
+  explicit InFlight(MetricsRegistry& metrics) : metrics_(metrics) { metrics_.request_started(); }
+  ~InFlight() { metrics_.request_finished(); }
+  InFlight(const InFlight&) = delete;
+  InFlight& operator=(const InFlight&) = delete;
+
+ private:
+  MetricsRegistry& metrics_;
+};
+
+}  // namespace pushmog::server

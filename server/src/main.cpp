@@ -1,0 +1,109 @@
+// pushmog-server: the planning service. Exit codes: 0 after a clean shutdown (SIGINT or
+// SIGTERM), 1 when the listener cannot be opened or fails, 2 for bad flags or environment.
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdint>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "pushmog/server/config.hpp"
+#include "pushmog/server/server.hpp"
+
+namespace {
+
+using namespace pushmog;
+
+constexpr int kExitServeFailed = 1;
+constexpr int kExitUsage = 2;
+
+unsigned default_threads() {
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores == 0 ? 1 : cores;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  server::ServerConfig config;
+  config.threads = default_threads();
+  std::string log_level = "info";
+  std::int64_t max_objects = static_cast<std::int64_t>(config.limits.max_objects);
+  std::int64_t max_vertices = static_cast<std::int64_t>(config.limits.max_vertices);
+
+  CLI::App app{"pushmog-server: the Push-MOG planning service over HTTP/JSON"};
+  app.add_option("--host", config.host, "Address to listen on")->envname("PUSHMOG_HOST")->capture_default_str();
+  app.add_option("--port", config.port, "Port to listen on; 0 picks a free one")
+      ->envname("PUSHMOG_PORT")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--threads", config.threads, "Worker threads (each serves one connection at a time)")
+      ->envname("PUSHMOG_THREADS")
+      ->check(CLI::Range(1u, 1024u))
+      ->capture_default_str();
+  app.add_option("--max-body-bytes", config.max_body_bytes, "Largest request body (bytes); larger is 413")
+      ->envname("PUSHMOG_MAX_BODY_BYTES")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--max-objects", max_objects, "Most objects in one scene")
+      ->envname("PUSHMOG_MAX_OBJECTS")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1'000'000}))
+      ->capture_default_str();
+  app.add_option("--max-vertices", max_vertices, "Most vertices in one polygon")
+      ->envname("PUSHMOG_MAX_VERTICES")
+      ->check(CLI::Range(std::int64_t{3}, std::int64_t{100'000}))
+      ->capture_default_str();
+  app.add_option("--log-level", log_level, "error, warn, info (one line per request) or debug")
+      ->envname("PUSHMOG_LOG_LEVEL")
+      ->check(CLI::IsMember({"error", "warn", "info", "debug"}))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : kExitUsage;
+  }
+  config.log_level = *server::log_level_from_string(log_level);
+  config.limits.max_objects = static_cast<std::size_t>(max_objects);
+  config.limits.max_vertices = static_cast<std::size_t>(max_vertices);
+
+  // Blocked before any thread starts, so that every thread inherits the mask and the signals
+  // wait for sigwait below instead of interrupting a request.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  server::Server server(config);
+  int port = 0;
+  try {
+    port = server.bind();
+  } catch (const server::BindError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return kExitServeFailed;
+  }
+  // Scripts started with --port 0 read the port from this line, whatever the log level.
+  std::cerr << "listening on " << config.host << ":" << port << std::endl;
+
+  std::atomic<bool> serve_failed{false};
+  std::thread serving([&] {
+    serve_failed = !server.serve();
+    // Wakes the sigwait below when the listener ends by itself.
+    kill(getpid(), SIGTERM);
+  });
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  server.stop();
+  serving.join();
+  if (serve_failed) {
+    std::cerr << "error: the listener on " << config.host << ":" << port << " failed\n";
+    return kExitServeFailed;
+  }
+  return 0;
+}

@@ -1,0 +1,108 @@
+#include "pushmog/server/metrics_registry.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <utility>
+
+namespace pushmog::server {
+namespace {
+
+// Label values: backslash, double quote and newline are escaped (exposition format 0.0.4).
+std::string label_value(std::string_view text) {
+  std::string escaped;
+  escaped.reserve(text.size());
+  for (const char c : text) {
+    if (c == '\\') {
+      escaped += "\\\\";
+    } else if (c == '"') {
+      escaped += "\\\"";
+    } else if (c == '\n') {
+      escaped += "\\n";
+    } else {
+      escaped += c;
+    }
+  }
+  return escaped;
+}
+
+// Shortest fixed-point text that reads back as the same double: "0.0005" rather than "5e-04".
+std::string number(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace
+
+std::vector<double> MetricsRegistry::default_buckets() {
+  return {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0};
+}
+
+MetricsRegistry::MetricsRegistry(std::string version, std::vector<double> buckets)
+    : version_(std::move(version)), buckets_(std::move(buckets)) {
+  std::sort(buckets_.begin(), buckets_.end());
+}
+
+void MetricsRegistry::count_request(std::string_view route, std::string_view method, int status) {
+  const std::lock_guard lock(mutex_);
+  ++requests_[{std::string(route), std::string(method), status}];
+}
+
+void MetricsRegistry::observe_duration(std::string_view route, double seconds) {
+  const std::lock_guard lock(mutex_);
+  auto found = durations_.find(route);
+  if (found == durations_.end()) {
+    found = durations_.emplace(std::string(route), Histogram{std::vector<std::uint64_t>(buckets_.size() + 1, 0)})
+                .first;
+  }
+  Histogram& histogram = found->second;
+  const auto bucket = std::lower_bound(buckets_.begin(), buckets_.end(), seconds) - buckets_.begin();
+  ++histogram.counts[static_cast<std::size_t>(bucket)];
+  histogram.sum += seconds;
+  ++histogram.count;
+}
+
+void MetricsRegistry::request_started() {
+  const std::lock_guard lock(mutex_);
+  ++in_flight_;
+}
+
+void MetricsRegistry::request_finished() {
+  const std::lock_guard lock(mutex_);
+  --in_flight_;
+}
+
+std::string MetricsRegistry::render() const {
+  const std::lock_guard lock(mutex_);
+  std::string text;
+  text += "# HELP pushmog_http_requests_total HTTP requests answered, by route, method and status.\n";
+  text += "# TYPE pushmog_http_requests_total counter\n";
+  for (const auto& [key, count] : requests_) {
+    const auto& [route, method, status] = key;
+    text += "pushmog_http_requests_total{route=\"" + label_value(route) + "\",method=\"" + label_value(method) +
+            "\",status=\"" + std::to_string(status) + "\"} " + std::to_string(count) + "\n";
+  }
+  text += "# HELP pushmog_http_request_duration_seconds Time from a request's headers to its answer.\n";
+  text += "# TYPE pushmog_http_request_duration_seconds histogram\n";
+  for (const auto& [route, histogram] : durations_) {
+    const std::string labels = "route=\"" + label_value(route) + "\"";
+    std::uint64_t cumulative = 0;
+    for (std::size_t k = 0; k <= buckets_.size(); ++k) {
+      cumulative += histogram.counts[k];
+      const std::string le = k < buckets_.size() ? number(buckets_[k]) : "+Inf";
+      text += "pushmog_http_request_duration_seconds_bucket{" + labels + ",le=\"" + le + "\"} " +
+              std::to_string(cumulative) + "\n";
+    }
+    text += "pushmog_http_request_duration_seconds_sum{" + labels + "} " + number(histogram.sum) + "\n";
+    text += "pushmog_http_request_duration_seconds_count{" + labels + "} " + std::to_string(histogram.count) + "\n";
+  }
+  text += "# HELP pushmog_http_requests_in_flight HTTP requests being handled now.\n";
+  text += "# TYPE pushmog_http_requests_in_flight gauge\n";
+  text += "pushmog_http_requests_in_flight " + std::to_string(in_flight_) + "\n";
+  text += "# HELP pushmog_build_info The running build; the value is always 1.\n";
+  text += "# TYPE pushmog_build_info gauge\n";
+  text += "pushmog_build_info{version=\"" + label_value(version_) + "\"} 1\n";
+  return text;
+}
+
+}  // namespace pushmog::server

@@ -1,0 +1,97 @@
+// The planner is pure and reads no clock: planning_ms is measured here, around the planner call
+// alone, and the deadline is checked after parsing (a huge body may use it all), by the
+// planner's interrupt between clusters, and once more when the planner returns, so that an
+// answer is never sent after the time the client said it would wait.
+#include "planning_routes.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "deadline.hpp"
+#include "pushmog/api/grasps_request.hpp"
+#include "pushmog/api/json_text.hpp"
+#include "pushmog/api/plan_json.hpp"
+#include "pushmog/api/scene_request.hpp"
+#include "pushmog/planner/policy.hpp"
+#include "pushmog/server/problem.hpp"
+
+namespace pushmog::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+nlohmann::json parse_object(std::string_view body, const api::Limits& limits) {
+  nlohmann::json json = api::parse_json_text(body, limits);
+  if (!json.is_object()) throw BodyNotAnObject();
+  return json;
+}
+
+std::string text(const nlohmann::ordered_json& answer) {
+  return answer.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+// Runs `plan` and returns what it returned with the milliseconds it took.
+template <typename Planning>
+auto timed(Planning&& plan) {
+  const Clock::time_point start = Clock::now();
+  auto result = plan();
+  const std::chrono::duration<double, std::milli> elapsed = Clock::now() - start;
+  return std::pair{std::move(result), elapsed.count()};
+}
+
+// The request's policy chooses the clusters; their pushes are push-mog's, since the other
+// policies push nothing. mog clusters as push-mog does; sog's clusters are single objects,
+// which push-mog does not push.
+planner::Plan push_plan(const api::SceneRequest& request, const Deadline& deadline) {
+  if (request.options.policy == planner::Policy::sog) {
+    planner::Plan plan;
+    plan.policy = planner::Policy::sog;
+    plan.clusters = planner::plan_clusters(request.scene, request.options);
+    return plan;
+  }
+  planner::PlanOptions options = request.options;
+  options.policy = planner::Policy::push_mog;
+  return planner::make_plan(request.scene, options, deadline.interrupt());
+}
+
+}  // namespace
+
+std::string answer_plan(std::string_view body, const api::Limits& limits, Received received) {
+  const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
+  const Deadline deadline(request.deadline, received);
+  deadline.check();
+  const auto [plan, ms] = timed([&] { return planner::make_plan(request.scene, request.options, deadline.interrupt()); });
+  deadline.check();
+  return text(api::plan_to_json(request.scene, plan, {ms, request.predicted_scenes}));
+}
+
+std::string answer_clusters(std::string_view body, const api::Limits& limits, Received received) {
+  const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
+  const Deadline deadline(request.deadline, received);
+  deadline.check();
+  const auto [clusters, ms] = timed([&] { return planner::plan_clusters(request.scene, request.options); });
+  deadline.check();
+  return text(api::clusters_to_json(request.scene, request.options.policy, clusters, ms));
+}
+
+std::string answer_pushes(std::string_view body, const api::Limits& limits, Received received) {
+  const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
+  const Deadline deadline(request.deadline, received);
+  deadline.check();
+  const auto [plan, ms] = timed([&] { return push_plan(request, deadline); });
+  deadline.check();
+  return text(api::pushes_to_json(request.scene, request.options.policy, plan, ms));
+}
+
+std::string answer_grasps(std::string_view body, const api::Limits& limits, Received received) {
+  const api::GraspsRequest request = api::parse_grasps_request(parse_object(body, limits), limits);
+  const api::SceneRequest& scene = request.scene;
+  const Deadline deadline(scene.deadline, received);
+  deadline.check();
+  const auto [plan, ms] = timed([&] {
+    return planner::plan_grasps(scene.scene, request.clusters, scene.options, deadline.interrupt());
+  });
+  deadline.check();
+  return text(api::plan_to_json(scene.scene, plan, {ms, scene.predicted_scenes}));
+}
+
+}  // namespace pushmog::server

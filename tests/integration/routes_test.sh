@@ -1,0 +1,165 @@
+#!/usr/bin/env bash
+# Every route's happy path against the real server, asserting the answers' content: the plan,
+# clusters, pushes and grasps of the hand-worked example (clusters {a, b} and {c}, one fork push
+# of b, a grasp of both), health, version, metrics, the OpenAPI document, request ids, the access
+# log and a clean exit on SIGTERM.
+# Usage: routes_test.sh SERVER_BINARY PUSHMOG_CLI DATA_DIR
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/lib.sh"
+server=$1
+# $2 (the pushmog CLI) is unused here: every integration script takes the same arguments.
+data=$3
+scene=$data/scene-small.json
+
+start_server "$server"
+
+with_policy() {  # with_policy POLICY: the example scene with another policy, as a file
+  jq --arg p "$1" '.policy = $p' "$scene" > "$WORK/scene-$1.json"
+  echo "$WORK/scene-$1.json"
+}
+
+# ---- health
+check_eq "livez status" 200 "$(request GET /livez)"
+check_eq "livez content type" application/json "$(media_type)"
+check "livez body" jq -e '. == {"status": "alive"}' "$LAST_BODY"
+check_eq "readyz status" 200 "$(request GET /readyz)"
+check "readyz body" jq -e '. == {"status": "ready"}' "$LAST_BODY"
+
+# ---- POST /v1/plan: the example, as tests/data/plan-small.json has it
+check_eq "plan status" 200 "$(post_json /v1/plan "$scene" -H 'X-Request-ID: itest-plan-1')"
+check_eq "plan content type" application/json "$(media_type)"
+check_eq "plan request id echoed" itest-plan-1 "$(header X-Request-ID)"
+cp "$LAST_BODY" "$WORK/plan.json"
+plan=$WORK/plan.json
+check "plan policy" jq -e '.policy == "push-mog"' "$plan"
+check "plan clusters" jq -e '[.clusters[] | [.id, .objects]] == [[0, ["a","b"]], [1, ["c"]]]' "$plan"
+check "plan grasp diameters" jq -e '(.clusters[0].grasp_diameter - 0.062 | fabs) < 1e-9
+  and (.clusters[1].grasp_diameter - 0.030941 | fabs) < 1e-9' "$plan"
+check "plan step kinds" jq -e '[.steps[].kind] == ["push", "grasp", "grasp"]' "$plan"
+check "plan push of b" jq -e '.steps[0] | .cluster == 0 and .object == "b"
+  and .start == [0.298, 0.2] and .end == [0.266, 0.2]
+  and (.jaw_axis - 1.570796 | fabs) < 1e-9 and (.jaw_opening - 0.0255 | fabs) < 1e-9
+  and .object_pose_after.position == [0.237457, 0.2] and .object_pose_after.yaw == 0' "$plan"
+check "plan grasp of a and b" jq -e '.steps[1] | .cluster == 0 and .objects == ["a","b"] and .center == [0.22, 0.2]
+  and .jaw_axis == 0 and (.jaw_opening - 0.085 | fabs) < 1e-9 and .expected_count == 2 and .feasible' "$plan"
+check "plan grasp of c" jq -e '.steps[2] | .cluster == 1 and .objects == ["c"] and .expected_count == 1
+  and (.jaw_axis - 1.650626 | fabs) < 1e-9 and .feasible' "$plan"
+check "plan metrics" jq -e '.metrics | .clusters == 2 and .pushes == 1 and .trips == 2 and .expected_opt == 1.5
+  and .infeasible_grasps == 0 and (.planning_ms | type == "number" and . >= 0)' "$plan"
+# The same request again: the same plan (but for the time it took).
+post_json /v1/plan "$scene" > /dev/null
+check "plan repeatable" cmp -s <(without_timing "$plan") <(without_timing "$LAST_BODY")
+
+# Policies: sog takes one object per trip, mog grasps where the objects lie.
+check_eq "sog status" 200 "$(post_json /v1/plan "$(with_policy sog)")"
+check "sog plan" jq -e '.policy == "sog" and .metrics.trips == 3 and .metrics.pushes == 0
+  and ([.steps[].kind] | unique) == ["grasp"] and ([.clusters[].objects | length] | unique) == [1]' "$LAST_BODY"
+check_eq "mog status" 200 "$(post_json /v1/plan "$(with_policy mog)")"
+check "mog plan" jq -e '.policy == "mog" and .metrics.pushes == 0 and .metrics.trips == 2
+  and [.clusters[].objects] == [["a","b"],["c"]]' "$LAST_BODY"
+
+# predicted_scenes: every step says what is left on the table and where.
+jq '.options.predicted_scenes = true' "$scene" > "$WORK/predicted.json"
+check_eq "predicted scenes status" 200 "$(post_json /v1/plan "$WORK/predicted.json")"
+check "predicted scenes" jq -e '[.steps[].scene_after | map(.id)] == [["a","b","c"], ["c"], []]
+  and (.steps[0].scene_after[1] | .id == "b" and .position == [0.237457, 0.2])' "$LAST_BODY"
+
+# ---- POST /v1/clusters
+check_eq "clusters status" 200 "$(post_json /v1/clusters "$scene")"
+check_eq "clusters content type" application/json "$(media_type)"
+check "clusters answer" jq -e '.policy == "push-mog" and ([.clusters[] | [.id, .objects]] == [[0, ["a","b"]], [1, ["c"]]])
+  and (.clusters[0].grasp_diameter - 0.062 | fabs) < 1e-9 and .metrics.clusters == 2
+  and (.metrics.planning_ms | type == "number") and (has("steps") | not)' "$LAST_BODY"
+check "clusters equal the plan's" jq -e --slurpfile plan "$plan" '.clusters == $plan[0].clusters' "$LAST_BODY"
+check_eq "sog clusters status" 200 "$(post_json /v1/clusters "$(with_policy sog)")"
+check "sog clusters are single objects" jq -e '.policy == "sog" and ([.clusters[].objects | length] == [1, 1, 1])
+  and ([.clusters[].objects[]] | sort) == ["a","b","c"] and .metrics.clusters == 3' "$LAST_BODY"
+
+# ---- POST /v1/pushes
+check_eq "pushes status" 200 "$(post_json /v1/pushes "$scene")"
+check_eq "pushes content type" application/json "$(media_type)"
+check "pushes answer" jq -e '.policy == "push-mog" and [.clusters[].objects] == [["a","b"],["c"]]
+  and (.pushes | length) == 1 and .metrics.pushes == 1 and .metrics.clusters == 2 and (has("steps") | not)' "$LAST_BODY"
+check "pushes equal the plan's push" jq -e --slurpfile plan "$plan" '.pushes[0] == $plan[0].steps[0]' "$LAST_BODY"
+# Whatever the policy, pushes are planned as push-mog.
+check_eq "mog pushes status" 200 "$(post_json /v1/pushes "$(with_policy mog)")"
+check "mog pushes are push-mog's" jq -e --slurpfile plan "$plan" '.pushes == [$plan[0].steps[0]]' "$LAST_BODY"
+# sog's clusters are single objects, which nothing pushes.
+check_eq "sog pushes status" 200 "$(post_json /v1/pushes "$(with_policy sog)")"
+check "sog pushes none" jq -e '.policy == "sog" and .pushes == [] and .metrics.pushes == 0 and .metrics.clusters == 3' "$LAST_BODY"
+
+# ---- POST /v1/grasps: at the poses the push left (b moved by the push's object_travel along
+# -x), the plan's own grasps for the plan's clusters.
+jq '.objects[1].polygon |= map([.[0] - 0.027, .[1]]) | .clusters = [["a","b"],["c"]]' "$scene" > "$WORK/grasps.json"
+check_eq "grasps status" 200 "$(post_json /v1/grasps "$WORK/grasps.json")"
+check_eq "grasps content type" application/json "$(media_type)"
+cp "$LAST_BODY" "$WORK/grasps-answer.json"
+check "grasps answer" jq -e '[.steps[].kind] == ["grasp","grasp"] and [.steps[].objects] == [["a","b"],["c"]]
+  and [.steps[].cluster] == [0, 1] and [.clusters[].objects] == [["a","b"],["c"]]
+  and .metrics.pushes == 0 and .metrics.trips == 2' "$WORK/grasps-answer.json"
+check "grasps match the plan's grasps" jq -e --slurpfile plan "$plan" '
+  [.steps[] | {objects, expected_count, feasible}] == [$plan[0].steps[1:][] | {objects, expected_count, feasible}]
+  and ([.steps, $plan[0].steps[1:]] | transpose | all(((.[0].center[0] - .[1].center[0]) | fabs) < 1e-4
+       and ((.[0].center[1] - .[1].center[1]) | fabs) < 1e-4))' "$WORK/grasps-answer.json"
+# Only c: a and b stay on the table as obstacles.
+jq '.clusters = [["c"]]' "$scene" > "$WORK/grasps-c.json"
+check_eq "grasps of c status" 200 "$(post_json /v1/grasps "$WORK/grasps-c.json")"
+check "grasps of c" jq -e '(.steps | length) == 1 and .steps[0].objects == ["c"] and .steps[0].expected_count == 1
+  and .metrics.trips == 1 and [.clusters[].objects] == [["c"]]' "$LAST_BODY"
+
+# ---- GET /v1/version and the OpenAPI document
+check_eq "version status" 200 "$(request GET /v1/version)"
+check_eq "version content type" application/json "$(media_type)"
+cp "$LAST_BODY" "$WORK/version.json"
+check "version body" jq -e '.name == "pushmog" and .api == "v1" and (.version | test("^[0-9]+\\.[0-9]+\\.[0-9]+"))
+  and (.build | type == "object")' "$WORK/version.json"
+check_eq "openapi status" 200 "$(request GET /v1/openapi.json)"
+check_eq "openapi content type" application/json "$(media_type)"
+check "openapi is 3.1" jq -e '.openapi | startswith("3.1.")' "$LAST_BODY"
+check "openapi version is the server's" jq -e --slurpfile v "$WORK/version.json" '.info.version == $v[0].version' "$LAST_BODY"
+# The served document is api/openapi.yaml, as built in.
+if /usr/bin/python3 -c 'import yaml' 2> /dev/null; then
+  /usr/bin/python3 -c 'import json, sys, yaml; json.dump(yaml.safe_load(open(sys.argv[1])), sys.stdout)' \
+    "$here/../../api/openapi.yaml" > "$WORK/openapi-source.json"
+  check "openapi equals api/openapi.yaml" cmp -s <(jq -S . "$WORK/openapi-source.json") <(jq -S . "$LAST_BODY")
+else
+  fail "openapi equals api/openapi.yaml" "/usr/bin/python3 cannot import yaml (install python3-yaml)"
+fi
+check "openapi documents every route" jq -e '.paths | keys | sort ==
+  ["/livez", "/metrics", "/readyz", "/v1/clusters", "/v1/grasps", "/v1/openapi.json", "/v1/plan", "/v1/pushes", "/v1/version"]' \
+  "$LAST_BODY"
+
+# ---- request ids: echoed when valid, generated when absent or invalid, written in the log
+request GET /livez > /dev/null
+generated_1=$(header X-Request-ID)
+request GET /livez > /dev/null
+generated_2=$(header X-Request-ID)
+check "request id generated" grep -Eq '^[!-~]{1,128}$' <<< "$generated_1"
+check "generated request ids differ" test "$generated_1" != "$generated_2"
+long_id=$(printf 'x%.0s' $(seq 129))
+request GET /livez -H "X-Request-ID: $long_id" > /dev/null
+replaced=$(header X-Request-ID)
+check "over-long request id replaced" test -n "$replaced" -a "$replaced" != "$long_id"
+request GET /livez -H "X-Request-ID: has space" > /dev/null
+check "request id with a space replaced" test "$(header X-Request-ID)" != "has space"
+check_eq "128-character request id kept" 200 "$(request GET /livez -H "X-Request-ID: ${long_id:1}")"
+check_eq "128-character request id echoed" "${long_id:1}" "$(header X-Request-ID)"
+
+# ---- GET /metrics, after the requests above
+check_eq "metrics status" 200 "$(request GET /metrics)"
+check "metrics content type" grep -Eq '^text/plain; *version=0\.0\.4' <<< "$(header Content-Type)"
+check "metrics count plan requests" grep -Eq '^[a-z_]+_total\{.*/v1/plan.*200.*\} [1-9]' "$LAST_BODY"
+check "metrics latency histogram" grep -Eq '^[a-z_]+_bucket\{.*le="\+Inf".*\} [1-9]' "$LAST_BODY"
+check "metrics histogram sum and count" grep -Eq '^[a-z_]+_(sum|count)(\{.*\})? [0-9]' "$LAST_BODY"
+check "metrics in-flight gauge" grep -Eq '^[a-z_]*in_flight[a-z_]*(\{.*\})? [0-9]' "$LAST_BODY"
+check "metrics build info" grep -Eq '^[a-z_]*build_info\{.*version="[0-9]' "$LAST_BODY"
+check "metrics TYPE lines" grep -Eq '^# TYPE [a-z_]+ (counter|gauge|histogram)' "$LAST_BODY"
+
+# ---- the access log: one line per request with its id
+check "access log names the request id" grep -q 'itest-plan-1' "$SERVER_LOG"
+check "access log line has route and status" bash -c "grep 'itest-plan-1' '$SERVER_LOG' | grep -Eq '/v1/plan.*200|200.*/v1/plan'"
+
+# ---- SIGTERM: exit 0
+stop_server
+check_eq "SIGTERM: exit status 0" 0 "$STOP_STATUS"
+finish
