@@ -77,6 +77,26 @@ bool nearly_collinear(Vec2 a, Vec2 b, Vec2 c) {
 
 bool is_straight(Vec2 a, Vec2 b, Vec2 c) { return nearly_collinear(a, b, c) && dot(b - a, c - b) > 0.0; }
 
+// An outline whose every turn is clearly (far beyond rounding) to the same side, and that turns
+// once in all, is a simple convex polygon; a pentagram turns the same way everywhere but twice
+// around. Only outlines that fail this need the exact search for crossing edges, which also
+// tells a self-intersecting outline from one that is merely not convex.
+bool clearly_convex(std::span<const Vec2> v) {
+  constexpr double kClearTurn = 1e-9;
+  double turning = 0.0;
+  int side = 0;
+  for (std::size_t i = 0, n = v.size(); i < n; ++i) {
+    const Vec2 a = v[i] - v[(i + n - 1) % n], b = v[(i + 1) % n] - v[i];
+    const double c = cross(a, b), scale = std::max(norm(a), norm(b));
+    if (std::abs(c) <= kClearTurn * scale * scale) return false;
+    const int s = c > 0.0 ? 1 : -1;
+    if (side != 0 && s != side) return false;
+    side = s;
+    turning += std::atan2(c, dot(a, b));
+  }
+  return std::abs(std::abs(turning) - 2.0 * std::numbers::pi) < 1e-6;
+}
+
 }  // namespace
 
 ConvexPolygon::ConvexPolygon(std::vector<Vec2> ccw_vertices) : vertices_(std::move(ccw_vertices)) {
@@ -129,7 +149,7 @@ ConvexPolygon ConvexPolygon::from_points(std::span<const Vec2> points) {
     throw InvalidPolygon(PolygonDefect::too_few_vertices, 0,
                          "fewer than 3 distinct, non-collinear vertices");
   }
-  if (const auto crossing = exact::find_edge_crossing(v)) {
+  if (const auto crossing = clearly_convex(v) ? std::nullopt : exact::find_edge_crossing(v)) {
     std::ostringstream out;
     out << "self-intersecting (edge from vertex " << index[crossing->first] << " crosses edge from vertex "
         << index[crossing->second] << ")";

@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(planner_bench planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE pushmog_planner benchmark::benchmark)
+add_executable(request_bench request_bench.cpp)
+target_link_libraries(request_bench PRIVATE pushmog_api benchmark::benchmark)
