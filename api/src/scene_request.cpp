@@ -272,18 +272,9 @@ class RequestReader {
     try {
       return planner::ConvexPolygon::from_points(points);
     } catch (const planner::InvalidPolygon& invalid) {
-      problems_.add(pointer, polygon_message(invalid));
+      problems_.add(pointer, invalid.what());
       return std::nullopt;
     }
-  }
-
-  // The planner's texts, but for a reflex vertex: "not convex (reflex vertex 3)" reads better
-  // to a client than its "not convex: reflex (vertex 3)".
-  static std::string polygon_message(const planner::InvalidPolygon& invalid) {
-    if (invalid.defect() == planner::PolygonDefect::not_convex) {
-      return "not convex (reflex vertex " + std::to_string(invalid.vertex()) + ")";
-    }
-    return invalid.what();
   }
 
   void read_gripper(const Json& value, planner::Gripper& gripper) {
