@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <iostream>
@@ -22,9 +23,12 @@ using namespace pushmog;
 constexpr int kExitServeFailed = 1;
 constexpr int kExitUsage = 2;
 
+// cpp-httplib holds a worker for as long as a client keeps its connection alive, so one thread
+// per core would leave a third idle keep-alive client (a cell between trips) waiting for the
+// keep-alive timeout. Threads wait cheaply; planning is bounded by the cores anyway.
 unsigned default_threads() {
   const unsigned cores = std::thread::hardware_concurrency();
-  return cores == 0 ? 1 : cores;
+  return std::max(16u, 4 * (cores == 0 ? 1 : cores));
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ work=$(mktemp -d)
 command -v wrk > /dev/null || { echo "wrk is not installed (Debian package wrk)" >&2; exit 1; }
 
 "$build/clients/cli/pushmog" scene generate --objects 34 --seed 1 -o "$work/scene.json"
-"$build/server/pushmog-server" --port 0 --threads 2 --log-level warn 2> "$work/server.log" &
+"$build/server/pushmog-server" --port 0 --log-level warn 2> "$work/server.log" &
 server=$!
 trap 'kill $server 2> /dev/null; wait $server 2> /dev/null; rm -rf "$work"' EXIT
 for _ in $(seq 100); do
