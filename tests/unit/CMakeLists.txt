@@ -17,3 +17,8 @@ target_compile_definitions(server_test PRIVATE PUSHMOG_EXAMPLES_DIR="${PROJECT_S
                                                PUSHMOG_VERSION="${PROJECT_VERSION}")
 pushmog_unit_test(service_requests_test service_requests_test.cpp)
 target_link_libraries(service_requests_test PRIVATE pushmog_api)
+pushmog_unit_test(sim_world_test sim_world_test.cpp)
+target_link_libraries(sim_world_test PRIVATE pushmog_sim_world)
+pushmog_unit_test(sim_bench_test sim_bench_test.cpp)
+target_link_libraries(sim_bench_test PRIVATE pushmog_sim_bench)
+target_compile_definitions(sim_bench_test PRIVATE PUSHMOG_OBJECT_SET="${PROJECT_SOURCE_DIR}/tests/data/object_set.json")

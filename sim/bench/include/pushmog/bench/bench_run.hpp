@@ -1,0 +1,41 @@
+// A whole bench run: the same seeded scenes for every policy, each cleared in closed loop.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pushmog/bench/closed_loop.hpp"
+#include "pushmog/bench/metrics.hpp"
+#include "pushmog/bench/object_set.hpp"
+#include "pushmog/bench/report_json.hpp"
+
+namespace pushmog::bench {
+
+struct BenchConfig {
+  std::vector<planner::Policy> policies;
+  int scenes = 5;
+  int first_scene = 0;  // run scenes first_scene .. first_scene + scenes - 1 (to reproduce one)
+  int objects = 34;
+  std::uint64_t seed = 1;
+  EpisodeOptions episode;  // episode.plan.policy is set per policy
+  CycleTimeModel cycle;
+  std::vector<ObjectShape> object_set;
+  std::optional<std::filesystem::path> frames;  // a picture per step when set
+};
+
+// Scene k is placed with seed derive_seed(seed, k); its observation noise and the planner's
+// robustness sampling are seeded from it too, identically for every policy.
+std::uint64_t scene_seed(std::uint64_t seed, int scene);
+
+// `unit` counts episodes (policy-major), `fraction` the objects transported in this one.
+using ProgressCallback = std::function<void(int unit, double fraction, const std::string& label)>;
+
+// Throws std::invalid_argument (bad configuration), std::runtime_error (scenes do not fit) and
+// FrameError.
+std::vector<PolicyRun> run_bench(const BenchConfig& config, const ProgressCallback& progress = {});
+
+}  // namespace pushmog::bench

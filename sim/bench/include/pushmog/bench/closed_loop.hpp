@@ -1,0 +1,90 @@
+// Alg. 1 in physics: observe the table, plan, execute up to and including the plan's first trip
+// (its pushes, then its grasp), observe again, until the table is clear or the trips run out.
+//
+// Re-planning after every trip is what the paper's robot does: the gripper leaves the camera's
+// view on each trip, a new image is taken, and clustering and pushing are planned again on what
+// is left (Sec. IV-C). Within a trip the grasp is executed as planned on the pushes' predicted
+// poses, as the paper does.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "pushmog/planner/params.hpp"
+#include "pushmog/planner/plan.hpp"
+#include "pushmog/planner/scene.hpp"
+#include "pushmog/sim/observer.hpp"
+#include "pushmog/sim/physics_params.hpp"
+#include "pushmog/sim/sim_world.hpp"
+#include "pushmog/sim/step_report.hpp"
+
+namespace pushmog::bench {
+
+struct EpisodeOptions {
+  planner::PlanOptions plan;  // the policy is plan.policy
+  sim::PhysicsParams physics;
+  sim::ObservationNoise noise;
+  std::uint64_t noise_seed = 0;
+  int max_trips = 0;          // 0: three per object
+  sim::DisturbanceThresholds thresholds;
+};
+
+struct StepRecord {
+  int trip = 0;         // 1-based: the trip this step was executed in
+  int plan_step = 0;    // index into that trip's plan
+  std::variant<planner::PushStep, planner::GraspStep> step;      // as planned, in observed indices
+  std::variant<sim::PushReport, sim::GraspReport> outcome;       // as executed, in world indices
+  // Grasps: how far each target's predicted centroid lies from the jaw line (m), in the order of
+  // GraspReport::targets. A pad only 22 mm wide that meets an object far from its centroid
+  // turns it; the evidence for why a planned grasp failed.
+  std::vector<double> target_offsets;
+};
+
+enum class EpisodeEnd {
+  cleared,     // nothing left on the table
+  trip_limit,  // max_trips reached with objects left
+  error,       // the simulation or the observation failed; see EpisodeResult::error
+};
+
+struct EpisodeResult {
+  std::vector<std::string> object_ids;  // by world index
+  int objects = 0;
+  int transported = 0;
+  int trips = 0;
+  int pushes = 0;
+  int failed_trips = 0;     // grasps that transported nothing
+  int disturbed = 0;        // objects moved by steps not meant for them, summed over steps
+  int plans = 0;
+  // Observed footprints that overlapped and were moved apart for the planner (see Observer).
+  int observation_overlaps = 0;
+  double largest_observation_overlap = 0.0;  // m
+  EpisodeEnd end = EpisodeEnd::cleared;
+  std::string error;
+  std::vector<StepRecord> steps;
+  double planning_seconds = 0.0;  // wall clock, in make_plan
+  double simulated_seconds = 0.0;
+  std::uint64_t simulation_steps = 0;
+};
+
+// What an observer of the episode sees after each executed step.
+struct StepView {
+  const sim::SimWorld& world;           // after the step
+  const sim::Observation& observation;  // what the step's plan was made from
+  // The footprints the step was planned against (the observation moved by the trip's earlier
+  // pushes as the plan predicted them), by observed index.
+  const std::vector<planner::ConvexPolygon>& predicted;
+  const StepRecord& record;
+  const EpisodeResult& so_far;
+};
+using StepCallback = std::function<void(const StepView&)>;
+
+// `scene` is the true initial table (ids and order become the world's). Throws
+// std::invalid_argument for bad options; simulation and observation failures end the episode
+// with EpisodeEnd::error instead, so a bench run reports them rather than stopping.
+EpisodeResult run_episode(const planner::Scene& scene, const EpisodeOptions& options,
+                          const StepCallback& on_step = {});
+
+}  // namespace pushmog::bench

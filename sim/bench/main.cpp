@@ -1,0 +1,117 @@
+// pushmog-bench: Table I of the paper reproduced in physics (MuJoCo), closed loop, per policy.
+// Exit codes: 0 done, 1 I/O or simulation failure, 2 bad input.
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "pushmog/bench/bench_run.hpp"
+#include "pushmog/bench/progress_bar.hpp"
+#include "pushmog/bench/report_json.hpp"
+#include "pushmog/bench/report_table.hpp"
+
+namespace {
+
+using namespace pushmog;
+
+constexpr int kExitFailure = 1;
+constexpr int kExitBadInput = 2;
+
+std::vector<planner::Policy> policies_named(const std::string& name) {
+  if (name == "all") return {planner::Policy::sog, planner::Policy::mog, planner::Policy::push_mog};
+  return {*planner::policy_from_string(name)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pushmog-bench: plan, execute in MuJoCo, observe, re-plan until the table is clear; OpT per policy"};
+  std::string policy = "all";
+  std::string object_set = PUSHMOG_OBJECT_SET;
+  std::string json_path;
+  std::string frames_dir;
+  bench::BenchConfig config;
+  sim::PhysicsParams& physics = config.episode.physics;
+  app.add_option("--policy", policy, "sog, mog, push-mog or all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sog", "mog", "push-mog", "all"}));
+  app.add_option("--scenes", config.scenes, "Random scenes per policy")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--first-scene", config.first_scene, "Index of the first scene (to reproduce scene k of a run)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--objects", config.objects, "Objects per scene, drawn from the object set")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--seed", config.seed, "Seed of the scenes, the noise and the planner")->capture_default_str();
+  app.add_option("--noise", config.episode.noise.position, "Observation noise: std of x and y (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--noise-yaw", config.episode.noise.yaw, "Observation noise: std of yaw (rad)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--max-trips", config.episode.max_trips, "Trips before giving up on a scene (0: 3 per object)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--json", json_path, "Write every result and per-step record to this file");
+  app.add_option("--frames", frames_dir, "Write a top-down SVG per step into this directory");
+  app.add_option("--object-set", object_set, "Object set JSON")->capture_default_str();
+  app.add_option("--trip-seconds", config.cycle.trip_seconds, "Cycle-time model: one grasp attempt with its bin trip")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--push-seconds", config.cycle.push_seconds, "Cycle-time model: one fork push")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--table-friction", physics.table_friction, "Object-table friction")->capture_default_str();
+  app.add_option("--object-friction", physics.object_friction, "Object-object friction")->capture_default_str();
+  app.add_option("--pad-friction", physics.pad_friction, "Pad friction")->capture_default_str();
+  app.add_option("--jaw-force", physics.jaw_force_limit, "Force limit per pad (N)")->capture_default_str();
+  app.add_option("--jaw-speed", physics.jaw_speed, "Closing speed per pad (m/s)")->capture_default_str();
+  app.add_option("--density", physics.object_density, "Object density (kg/m^3)")->capture_default_str();
+  app.add_option("--torsional-friction", physics.torsional_friction, "Torsional friction: contact patch radius (m)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    config.policies = policies_named(policy);
+    config.object_set = bench::load_object_set(object_set);
+    if (!frames_dir.empty()) config.frames = frames_dir;
+    physics.validate();
+
+    const auto started = std::chrono::steady_clock::now();
+    bench::ProgressBar bar(std::cerr, static_cast<int>(config.policies.size()) * config.scenes);
+    const std::vector<bench::PolicyRun> runs = bench::run_bench(
+        config, [&](int unit, double fraction, const std::string& label) { bar.update(unit, fraction, label); });
+    bar.finish();
+    std::cerr << "done in " << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()
+              << " s\n";
+
+    std::vector<std::pair<planner::Policy, bench::PolicySummary>> rows;
+    for (const bench::PolicyRun& run : runs) rows.emplace_back(run.policy, run.summary);
+    std::cout << config.scenes << " scenes x " << config.objects << " objects, seed " << config.seed << ", noise "
+              << config.episode.noise.position << " m / " << config.episode.noise.yaw << " rad\n";
+    bench::write_table(std::cout, rows, config.cycle);
+
+    if (!json_path.empty()) {
+      const bench::RunSettings settings{config.seed, config.scenes, config.objects, config.episode, config.cycle};
+      std::ofstream out(json_path);
+      out << bench::run_to_json(settings, runs).dump(1) << '\n';
+      if (!out) throw std::runtime_error("cannot write " + json_path);
+    }
+    return 0;
+  } catch (const bench::ObjectSetError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}

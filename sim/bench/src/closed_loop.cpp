@@ -1,0 +1,117 @@
+#include "pushmog/bench/closed_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "pushmog/planner/policy.hpp"
+#include "pushmog/sim/actions.hpp"
+
+namespace pushmog::bench {
+
+namespace {
+
+constexpr int kTripsPerObject = 3;
+
+// Perpendicular distance of each target's predicted centroid from the grasp's jaw line.
+std::vector<double> offsets_from_jaw_line(const planner::GraspStep& grasp, const sim::Observation& seen,
+                                          const std::vector<planner::ConvexPolygon>& predicted) {
+  std::vector<std::pair<std::size_t, double>> by_world;
+  const planner::Vec2 across = planner::perp(planner::unit_vector(grasp.jaw_axis));
+  for (const int k : grasp.objects) {
+    const auto i = static_cast<std::size_t>(k);
+    by_world.emplace_back(seen.world_index.at(i), std::abs(planner::dot(predicted.at(i).centroid() - grasp.center, across)));
+  }
+  std::sort(by_world.begin(), by_world.end());
+  std::vector<double> out;
+  for (const auto& [world, offset] : by_world) out.push_back(offset);
+  return out;
+}
+
+// Executes the plan's steps up to and including its first grasp.
+void execute_first_trip(sim::SimWorld& world, const sim::Observation& seen, const planner::Plan& plan,
+                        const EpisodeOptions& options, EpisodeResult& result, const StepCallback& on_step) {
+  const int trip = result.trips + 1;
+  std::vector<planner::ConvexPolygon> predicted;
+  for (const planner::Object& o : seen.scene.objects) predicted.push_back(o.polygon);
+  for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+    StepRecord record{trip, static_cast<int>(k), {}, {}, {}};
+    const std::vector<planner::ConvexPolygon> planned_against = predicted;
+    bool trip_done = false;
+    if (const auto* push = std::get_if<planner::PushStep>(&plan.steps[k])) {
+      sim::PushReport report = sim::execute_push(world, seen, *push, options.thresholds);
+      ++result.pushes;
+      result.disturbed += static_cast<int>(report.disturbed.size());
+      record.step = *push;
+      record.outcome = std::move(report);
+      const planner::ConvexPolygon& before = predicted.at(static_cast<std::size_t>(push->object));
+      predicted.at(static_cast<std::size_t>(push->object)) =
+          before.rotated(push->object_pose_after.yaw, before.centroid())
+              .translated(push->object_pose_after.position - before.centroid());
+    } else {
+      const auto& grasp = std::get<planner::GraspStep>(plan.steps[k]);
+      sim::GraspReport report = sim::execute_grasp(world, seen, grasp, options.thresholds);
+      ++result.trips;
+      result.transported += static_cast<int>(report.lifted.size());
+      if (report.lifted.empty()) ++result.failed_trips;
+      result.disturbed += static_cast<int>(report.disturbed.size());
+      record.step = grasp;
+      record.outcome = std::move(report);
+      record.target_offsets = offsets_from_jaw_line(grasp, seen, predicted);
+      trip_done = true;
+    }
+    result.steps.push_back(std::move(record));
+    if (on_step) on_step({world, seen, planned_against, result.steps.back(), result});
+    if (trip_done) return;
+  }
+}
+
+}  // namespace
+
+EpisodeResult run_episode(const planner::Scene& scene, const EpisodeOptions& options, const StepCallback& on_step) {
+  options.plan.validate();
+  if (options.max_trips < 0) throw std::invalid_argument("max_trips: must be >= 0 (0: three per object)");
+  EpisodeResult result;
+  result.objects = static_cast<int>(scene.objects.size());
+  for (const planner::Object& o : scene.objects) result.object_ids.push_back(o.id);
+  const int max_trips = options.max_trips > 0 ? options.max_trips : kTripsPerObject * result.objects;
+
+  sim::SimWorld world(scene, options.plan.gripper, options.physics);
+  sim::Observer observer(options.noise, options.noise_seed);
+  try {
+    for (;;) {
+      const sim::Observation seen = observer.observe(world);
+      result.observation_overlaps += seen.overlaps_resolved;
+      result.largest_observation_overlap = std::max(result.largest_observation_overlap, seen.largest_overlap);
+      if (seen.scene.objects.empty()) {
+        result.end = EpisodeEnd::cleared;
+        break;
+      }
+      if (result.trips >= max_trips) {
+        result.end = EpisodeEnd::trip_limit;
+        break;
+      }
+      const auto started = std::chrono::steady_clock::now();
+      const planner::Plan plan = planner::make_plan(seen.scene, options.plan);
+      result.planning_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      ++result.plans;
+      const int trips_before = result.trips;
+      execute_first_trip(world, seen, plan, options, result, on_step);
+      if (result.trips == trips_before) {
+        // make_plan gives every object on the table a grasp; a plan without one is a planner bug.
+        throw std::logic_error("plan for " + std::to_string(seen.scene.objects.size()) + " objects has no grasp");
+      }
+    }
+  } catch (const sim::SimulationError& e) {
+    result.end = EpisodeEnd::error;
+    result.error = e.what();
+  } catch (const sim::ObservationError& e) {
+    result.end = EpisodeEnd::error;
+    result.error = e.what();
+  }
+  result.simulated_seconds = world.time();
+  result.simulation_steps = world.steps();
+  return result;
+}
+
+}  // namespace pushmog::bench
