@@ -773,6 +773,14 @@ components:
           exclusiveMaximum: 1.5
           description: Largest deviation of a push from the line to its target (radians), in [0, 1.5).
           default: 0.2618
+        min_pad_overlap:
+          type: number
+          minimum: 0
+          maximum: 0.05
+          description: >-
+            How far each pad of a fork push must overlap the object's extent across the push (metres), in [0, 0.05]
+            and below the pad thickness; an object barely wider than the push opening slides into the fork and turns.
+          default: 0.0015
         direction_steps:
           type: integer
           minimum: 0
@@ -827,6 +835,14 @@ components:
           maximum: 0.01
           description: Objects within this of the clamping chain count as clamped (metres), in [0, 0.01].
           default: 0.0005
+        max_centroid_offset:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 0.1
+          description: >-
+            Largest distance of a grasped object's centroid from the jaw line (metres), in (0, 0.1]; objects
+            squeezed further off-centre turn out of the grasp.
+          default: 0.011
     DeadlineMs:
       type: integer
       minimum: 1

@@ -44,6 +44,8 @@ inline constexpr std::array kRealOptions{
                [](planner::PlanOptions& o) -> double& { return o.push.contact_tolerance; }},
     RealOption{"max_direction_offset", 0.0, true, 1.5, false, "radians",
                [](planner::PlanOptions& o) -> double& { return o.push.max_direction_offset; }},
+    RealOption{"min_pad_overlap", 0.0, true, 0.05, true, "metres",
+               [](planner::PlanOptions& o) -> double& { return o.push.min_pad_overlap; }},
     RealOption{"pad_clearance", 0.0, true, 0.1, true, "metres",
                [](planner::PlanOptions& o) -> double& { return o.grasp.pad_clearance; }},
     RealOption{"position_error", 0.0, true, 0.1, true, "metres",
@@ -52,6 +54,8 @@ inline constexpr std::array kRealOptions{
                [](planner::PlanOptions& o) -> double& { return o.grasp.angle_error; }},
     RealOption{"squeeze_tolerance", 0.0, true, 0.01, true, "metres",
                [](planner::PlanOptions& o) -> double& { return o.grasp.squeeze_tolerance; }},
+    RealOption{"max_centroid_offset", 0.0, false, 0.1, true, "metres",
+               [](planner::PlanOptions& o) -> double& { return o.grasp.max_centroid_offset; }},
 };
 
 inline constexpr std::array kIntegerOptions{

@@ -46,9 +46,18 @@ std::optional<GraspCheck> evaluate(const JawPose& pose, std::span<const Body> bo
     hi = std::max(hi, std::min(phi, c + half));
   }
   if (hi - lo < summed - 1e-9) return std::nullopt;
+  // The pads press along the jaw line: a target whose centroid lies beyond the pads' half
+  // width from it is squeezed off-centre and, in physics, turns out of the grasp.
+  const Vec2 across = perp(axis);
+  for (const auto& p : target_polygons) {
+    if (std::abs(dot(p.centroid() - pose.center, across)) > params.max_centroid_offset) return std::nullopt;
+  }
 
   const SqueezeResult s = squeeze(gripper, pose, target_polygons, params.squeeze_tolerance);
   if (s.clamped.size() != check.targets.size()) return std::nullopt;
+  // No object squeezes below its minimum width: a chain that closes tighter than the summed d*
+  // touches its neighbours at corners, side by side, and buckles instead of holding.
+  if (s.closed_width < summed - params.squeeze_tolerance) return std::nullopt;
   check.closed_width = s.closed_width;
   std::sort(check.targets.begin(), check.targets.end());
   return check;

@@ -65,6 +65,9 @@ void PlanOptions::validate() const {
           "must be an integer in [0, 1000]");
   require(non_negative(grasp.squeeze_tolerance), "options.squeeze_tolerance",
           "must be a non-negative number (metres)");
+  require(positive(grasp.max_centroid_offset), "options.max_centroid_offset", "must be a positive number (metres)");
+  require(non_negative(push.min_pad_overlap) && push.min_pad_overlap < gripper.pad_thickness,
+          "options.min_pad_overlap", "must be non-negative and below the pad thickness (metres)");
 }
 
 }  // namespace pushmog::planner

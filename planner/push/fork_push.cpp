@@ -79,6 +79,12 @@ DirectionTrial try_direction(const World& world, int object, Vec2 target, std::s
                                                params.contact_tolerance);
   if (!lateral) return trial;
   const Vec2 a = perp(u);
+  const auto [across_lo, across_hi] = poly.project(a);
+  const double jaw_centre = dot(m, a) + *lateral;
+  if (across_hi - (jaw_centre + 0.5 * gap) < params.min_pad_overlap ||
+      (jaw_centre - 0.5 * gap) - across_lo < params.min_pad_overlap) {
+    return trial;
+  }
   const PadContacts contact = pad_contacts(poly, u, *lateral, gap, gripper.pad_thickness);
   const double contact_x = std::min(contact.left, contact.right);
   const Vec2 start = m + u * (contact_x - params.approach - 0.5 * gripper.pad_width) + a * *lateral;

@@ -55,7 +55,9 @@ check_eq "sog status" 200 "$(post_json /v1/plan "$(with_policy sog)")"
 check "sog plan" jq -e '.policy == "sog" and .metrics.trips == 3 and .metrics.pushes == 0
   and ([.steps[].kind] | unique) == ["grasp"] and ([.clusters[].objects | length] | unique) == [1]' "$LAST_BODY"
 check_eq "mog status" 200 "$(post_json /v1/plan "$(with_policy mog)")"
-check "mog plan" jq -e '.policy == "mog" and .metrics.pushes == 0 and .metrics.trips == 2
+# a and b are 29 mm apart: without a push no grasp squeezes both along one line (a grasp that
+# would take them at once closes tighter than their summed d*: corners, not faces).
+check "mog plan" jq -e '.policy == "mog" and .metrics.pushes == 0 and .metrics.trips == 3
   and [.clusters[].objects] == [["a","b"],["c"]]' "$LAST_BODY"
 
 # predicted_scenes: every step says what is left on the table and where.

@@ -76,9 +76,11 @@ TEST(Grasp, TooMuchForTheStrokeIsNotOneGrasp) {
   const auto d = minimum_grasp_diameters(s);
   const int allowed[] = {0, 1, 2};
   EXPECT_FALSE(plan_grasp(world, {allowed, d, GraspGoal::all}, Gripper{}, GraspParams{}, 1).has_value());
+  // Nor two of them: a pad cannot fit the 2 mm gap to the third, and closing across the row
+  // would squeeze both off-centre (their centroids 16 mm from the jaw line).
   const auto most = plan_grasp(world, {allowed, d, GraspGoal::most}, Gripper{}, GraspParams{}, 1);
   ASSERT_TRUE(most.has_value());
-  EXPECT_EQ(most->expected_count, 2);
+  EXPECT_EQ(most->expected_count, 1);
 }
 
 TEST(Grasp, PadOnANeighbourFailsTheFilter) {

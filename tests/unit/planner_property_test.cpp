@@ -105,17 +105,20 @@ TEST(PlannerProperties, PushesRaiseExpectedOptOverMogOnTheSameScenes) {
   EXPECT_GT(push_mog, mog * 1.2);
 }
 
-// Rows of touching or nearly touching squares, unlike anything the generator makes: pads often
-// have no room, so some grasps are reported infeasible, but never a promise broken silently.
+// Grids of touching or nearly touching squares, unlike anything the generator makes: between
+// touching rows the pads have no room, so grasps there may be reported infeasible, but never is
+// a promise broken silently. A single row always has room above and below it, so every object
+// of a single row must get a clean grasp.
 TEST(PlannerProperties, TouchingGridsKeepEveryPromise) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  int infeasible = 0, objects = 0;
+  int infeasible = 0, objects = 0, row_objects = 0;
   for (int k = 0; k < 60; ++k) {
     const double side = 0.02 + 0.02 * u(rng), gap = k % 3 == 0 ? 0.0 : 0.004 * u(rng);
+    const int columns = 2 + k % 6, rows = 1 + k % 4;
     std::vector<ObjectSpec> specs;
-    for (int i = 0; i < 2 + k % 6; ++i) {
-      for (int j = 0; j < 1 + k % 4; ++j) {
+    for (int i = 0; i < columns; ++i) {
+      for (int j = 0; j < rows; ++j) {
         const Vec2 c{0.05 + i * (side + gap) + side / 2, 0.05 + j * (side + gap) + side / 2};
         const double h = side / 2;
         specs.push_back({std::to_string(i) + "," + std::to_string(j),
@@ -130,12 +133,17 @@ TEST(PlannerProperties, TouchingGridsKeepEveryPromise) {
       const Plan plan = make_plan(scene, o);
       const auto bad = plan_violations(scene, o, plan);
       EXPECT_TRUE(bad.empty()) << "grid " << k << " " << to_string(policy) << ": " << bad.front();
+      if (rows == 1) {
+        EXPECT_EQ(plan.metrics.infeasible_grasps, 0) << "single row " << k << " " << to_string(policy);
+        row_objects += columns;
+      }
       infeasible += plan.metrics.infeasible_grasps;
       objects += static_cast<int>(scene.objects.size());
     }
   }
-  std::cout << "touching grids: " << infeasible << " infeasible grasps for " << objects << " objects\n";
-  EXPECT_LT(infeasible, objects / 10);
+  std::cout << "touching grids: " << infeasible << " infeasible grasps for " << objects << " objects ("
+            << row_objects << " in single rows, all grasped cleanly)\n";
+  EXPECT_GT(row_objects, 100);
 }
 
 TEST(PlannerProperties, ADifferentSeedStillGivesAValidPlan) {

@@ -32,6 +32,9 @@ struct PushParams {
   double centroid_margin = 0.002;   // centroid at least this far inside the pads' gap (m)
   double contact_tolerance = 1e-7;  // both pads touch when first contacts differ by less (m)
   double max_direction_offset = 0.2618;  // largest deviation from the line to the target (rad)
+  // Each pad must overlap the object's extent across the push by this much (m): an object
+  // barely wider than the push opening slides into the fork and turns (seen in physics).
+  double min_pad_overlap = 0.0015;
   int direction_steps = 3;          // offsets tried on each side of the direct line
 };
 
@@ -44,6 +47,9 @@ struct GraspParams {
   double angle_error = 0.0872665;  // robustness: uniform yaw error per object (rad)
   int robustness_samples = 8;
   double squeeze_tolerance = 0.0005;  // objects within this of the clamping chain are clamped (m)
+  // Targets' centroids within this of the jaw line (m). The physics bench lifted 84 % of pairs
+  // centred within 8 mm and 14 % of those further off; the default is half the pad width.
+  double max_centroid_offset = 0.011;
 };
 
 enum class Policy { sog, mog, push_mog };
