@@ -1,8 +1,8 @@
-// Two passes over the text. The first is a SAX pass that builds nothing: it checks the syntax
-// and the depth, so that nothing deep is ever built, copied or dumped. The second builds the
-// value with the plain parser. nlohmann's depth callback (json::parse(text, callback)) is not
-// used: in 3.11.2 its DOM builder rescans the parent container at every object end, which is
-// quadratic in the length of an array of objects (160,000 `{}` take 14 s against 12 ms).
+// One pass over the text with nlohmann's own DOM builder, which refuses here to open a
+// container deeper than the limit, so that nothing deep is ever built, copied or dumped.
+// nlohmann's depth callback (json::parse(text, callback)) is not used: in 3.11.2 its builder
+// rescans the parent container at every object end, which is quadratic in the length of an
+// array of objects (160,000 `{}` take 14 s against 12 ms); the plain builder is linear.
 #include "pushmog/api/json_text.hpp"
 
 #include <optional>
@@ -15,26 +15,27 @@ namespace {
 
 using Json = nlohmann::json;
 
-class DepthCheck final : public nlohmann::json_sax<Json> {
- public:
-  explicit DepthCheck(std::size_t max_depth) : max_depth_(max_depth) {}
+class DepthLimitedDom final : public nlohmann::detail::json_sax_dom_parser<Json> {
+  using Dom = nlohmann::detail::json_sax_dom_parser<Json>;
 
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool key(string_t&) override { return true; }
-  bool start_object(std::size_t) override { return enter(); }
-  bool end_object() override { return leave(); }
-  bool start_array(std::size_t) override { return enter(); }
-  bool end_array() override { return leave(); }
-  bool parse_error(std::size_t position, const std::string&,
-                   const nlohmann::detail::exception& error) override {
+ public:
+  // The parser calls these by the static type, so hiding the base's members is enough.
+  DepthLimitedDom(Json& target, std::size_t max_depth) : Dom(target, false), max_depth_(max_depth) {}
+
+  bool start_object(std::size_t length) { return enter() && Dom::start_object(length); }
+  bool end_object() {
+    --depth_;
+    return Dom::end_object();
+  }
+  bool start_array(std::size_t length) { return enter() && Dom::start_array(length); }
+  bool end_array() {
+    --depth_;
+    return Dom::end_array();
+  }
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string& last_token, const Exception& error) {
     syntax_error_.emplace(position, reason(error.what()));
-    return false;
+    return Dom::parse_error(position, last_token, error);
   }
 
   bool too_deep() const { return too_deep_; }
@@ -44,10 +45,6 @@ class DepthCheck final : public nlohmann::json_sax<Json> {
   bool enter() {
     too_deep_ = ++depth_ > max_depth_;
     return !too_deep_;
-  }
-  bool leave() {
-    --depth_;
-    return true;
   }
   // nlohmann's messages start with "[json.exception.parse_error.101] ": an internal id, not
   // something to show a client.
@@ -65,12 +62,14 @@ class DepthCheck final : public nlohmann::json_sax<Json> {
 }  // namespace
 
 Json parse_json_text(std::string_view text, const Limits& limits) {
-  DepthCheck check(limits.max_depth);
-  if (!Json::sax_parse(text, &check)) {
-    if (check.too_deep()) throw NestingTooDeep(limits.max_depth);
-    if (check.syntax_error()) throw *check.syntax_error();
+  Json root;
+  DepthLimitedDom dom(root, limits.max_depth);
+  if (!Json::sax_parse(text, &dom)) {
+    if (dom.too_deep()) throw NestingTooDeep(limits.max_depth);
+    if (dom.syntax_error()) throw *dom.syntax_error();
+    throw MalformedJson(text.size(), "unreadable JSON");
   }
-  return Json::parse(text);
+  return root;
 }
 
 }  // namespace pushmog::api
