@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -200,16 +199,14 @@ TEST(ParseJsonText, DepthLimitIsExact) {
 }
 
 // nlohmann's json::parse(text, callback) is quadratic in this input (its DOM builder rescans
-// the parent array at every object end): 300,000 objects took minutes. The two-pass parser
-// must stay linear.
-TEST(ParseJsonText, LongArrayOfObjectsParsesInLinearTime) {
+// the parent array at every object end): 300,000 objects took minutes, so 500,000 would run
+// past ctest's 300 s timeout and fail it, while the linear parser takes a fraction of a second.
+// No clock is read here: the timeout is the judge.
+TEST(ParseJsonText, LongArrayOfObjectsParses) {
   std::string text = "[";
-  for (int i = 0; i < 300'000; ++i) text += i == 0 ? "{}" : ",{}";
+  for (int i = 0; i < 500'000; ++i) text += i == 0 ? "{}" : ",{}";
   text += "]";
-  const auto start = std::chrono::steady_clock::now();
-  EXPECT_EQ(parse_json_text(text).size(), 300'000u);
-  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-  EXPECT_LT(elapsed.count(), 2.0);
+  EXPECT_EQ(parse_json_text(text).size(), 500'000u);
 }
 
 TEST(ParseJsonText, AllRequestErrorsShareABase) {

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -158,12 +157,10 @@ TEST(SceneGenerator, EmptySceneHasAWorkspace) {
   EXPECT_LT(scene.workspace.min.y, scene.workspace.max.y);
 }
 
+// About 0.2 s in Release; its speed is the benchmarks' business, ctest's timeout catches a hang.
 TEST(SceneGenerator, TenThousandObjects) {
-  const auto start = std::chrono::steady_clock::now();
   const Scene scene = generate_scene(with_seed(11, 10'000));
-  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   EXPECT_EQ(scene.objects.size(), 10'000u);
-  EXPECT_LT(elapsed.count(), 10.0);  // about 0.2 s in Release on the 2-core machine
 }
 
 TEST(SceneGenerator, TooManyObjectsForTheWorkspaceSaysHowManyFit) {
