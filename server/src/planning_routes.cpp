@@ -4,6 +4,9 @@
 // answer is never sent after the time the client said it would wait.
 #include "planning_routes.hpp"
 
+#include <optional>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "deadline.hpp"
@@ -53,45 +56,59 @@ planner::Plan push_plan(const api::SceneRequest& request, const Deadline& deadli
   return planner::make_plan(request.scene, options, deadline.interrupt());
 }
 
+// Every planning route: read the request, check the deadline, plan under it and check again,
+// then write the answer with the time planning took.
+template <typename Request, typename Planning, typename Writing>
+std::string answer(const Request& request, const std::optional<std::chrono::milliseconds>& limit, Received received,
+                   Planning&& plan, Writing&& write) {
+  const Deadline deadline(limit, received);
+  deadline.check();
+  const auto [result, ms] = timed([&] { return plan(request, deadline); });
+  deadline.check();
+  return text(write(request, result, ms));
+}
+
 }  // namespace
 
 std::string answer_plan(std::string_view body, const api::Limits& limits, Received received) {
   const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
-  const Deadline deadline(request.deadline, received);
-  deadline.check();
-  const auto [plan, ms] = timed([&] { return planner::make_plan(request.scene, request.options, deadline.interrupt()); });
-  deadline.check();
-  return text(api::plan_to_json(request.scene, plan, {ms, request.predicted_scenes}));
+  return answer(
+      request, request.deadline, received,
+      [](const api::SceneRequest& r, const Deadline& d) { return planner::make_plan(r.scene, r.options, d.interrupt()); },
+      [](const api::SceneRequest& r, const planner::Plan& plan, double ms) {
+        return api::plan_to_json(r.scene, plan, {ms, r.predicted_scenes});
+      });
 }
 
 std::string answer_clusters(std::string_view body, const api::Limits& limits, Received received) {
   const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
-  const Deadline deadline(request.deadline, received);
-  deadline.check();
-  const auto [clusters, ms] = timed([&] { return planner::plan_clusters(request.scene, request.options); });
-  deadline.check();
-  return text(api::clusters_to_json(request.scene, request.options.policy, clusters, ms));
+  return answer(
+      request, request.deadline, received,
+      [](const api::SceneRequest& r, const Deadline&) { return planner::plan_clusters(r.scene, r.options); },
+      [](const api::SceneRequest& r, const std::vector<planner::Cluster>& clusters, double ms) {
+        return api::clusters_to_json(r.scene, r.options.policy, clusters, ms);
+      });
 }
 
 std::string answer_pushes(std::string_view body, const api::Limits& limits, Received received) {
   const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
-  const Deadline deadline(request.deadline, received);
-  deadline.check();
-  const auto [plan, ms] = timed([&] { return push_plan(request, deadline); });
-  deadline.check();
-  return text(api::pushes_to_json(request.scene, request.options.policy, plan, ms));
+  return answer(
+      request, request.deadline, received, push_plan,
+      [](const api::SceneRequest& r, const planner::Plan& plan, double ms) {
+        return api::pushes_to_json(r.scene, r.options.policy, plan, ms);
+      });
 }
 
 std::string answer_grasps(std::string_view body, const api::Limits& limits, Received received) {
   const api::GraspsRequest request = api::parse_grasps_request(parse_object(body, limits), limits);
-  const api::SceneRequest& scene = request.scene;
-  const Deadline deadline(scene.deadline, received);
-  deadline.check();
-  const auto [plan, ms] = timed([&] {
-    return planner::plan_grasps(scene.scene, request.clusters, scene.options, deadline.interrupt());
-  });
-  deadline.check();
-  return text(api::plan_to_json(scene.scene, plan, {ms, scene.predicted_scenes}));
+  return answer(
+      request, request.scene.deadline, received,
+      [](const api::GraspsRequest& r, const Deadline& d) {
+        return planner::plan_grasps(r.scene.scene, r.clusters, r.scene.options, d.interrupt());
+      },
+      [](const api::GraspsRequest& r, const planner::Plan& plan, double ms) {
+        return api::plan_to_json(r.scene.scene, plan, {ms, r.scene.predicted_scenes});
+      });
 }
 
 }  // namespace pushmog::server
