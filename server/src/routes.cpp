@@ -36,6 +36,16 @@ httplib::Server::Handler guarded(Service& service, Answer answer) {
   };
 }
 
+// A body refused part way (over the limit, or broken framing) leaves its rest in the stream,
+// where it would be parsed as the connection's next request: the client is told to close it.
+void answer_body_refusal(Service& service, const httplib::Request& req, httplib::Response& res,
+                         const Problem& problem) {
+  if (problem.kind == ProblemKind::payload_too_large || problem.kind == ProblemKind::bad_request) {
+    res.set_header("Connection", "close");
+  }
+  answer_problem(service, req, res, problem);
+}
+
 httplib::Server::HandlerWithContentReader planning(Service& service, PlanningRoute route) {
   return [&service, route](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
     run_guarded(service, req, res, [&] {
@@ -43,7 +53,7 @@ httplib::Server::HandlerWithContentReader planning(Service& service, PlanningRou
       const bool after_shutdown = service.stopping;
       std::string body;
       if (std::optional<Problem> refusal = read_json_body(req, res, reader, service.config.max_body_bytes, body)) {
-        answer_problem(service, req, res, *refusal);
+        answer_body_refusal(service, req, res, *refusal);
       } else if (after_shutdown) {
         answer_problem(service, req, res, make_problem(ProblemKind::unavailable, "the server is shutting down"));
       } else {
@@ -58,8 +68,11 @@ httplib::Server::HandlerWithContentReader planning(Service& service, PlanningRou
 httplib::Server::HandlerWithContentReader unrouted(Service& service) {
   return [&service](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
     run_guarded(service, req, res, [&] {
-      const std::optional<Problem> too_large = drop_body(req, res, reader, service.config.max_body_bytes);
-      answer_problem(service, req, res, too_large ? *too_large : unrouted_problem(req, res));
+      if (const std::optional<Problem> too_large = drop_body(req, res, reader, service.config.max_body_bytes)) {
+        answer_body_refusal(service, req, res, *too_large);
+      } else {
+        answer_problem(service, req, res, unrouted_problem(req, res));
+      }
     });
   };
 }

@@ -393,6 +393,9 @@ TEST(Errors, BodyOverTheLimitIs413HoweverItIsSent) {
         },
         std::string(kJsonType).c_str());
     expect_problem(result, 413, "payload-too-large", "/v1/plan");
+    // The rest of the body is still in the stream: the connection must not be reused.
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->get_header_value("Connection"), "close");
   }
   {
     httplib::Client client = running.client();  // gzip: the spaces shrink below the limit on the wire
