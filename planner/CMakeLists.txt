@@ -7,6 +7,7 @@ target_compile_options(pushmog_geometry_exact PRIVATE -Wno-conversion -Wno-shado
 
 add_library(pushmog_planner STATIC
   geometry/geometry.cpp
+  geometry/camera_model.cpp
   geometry/gripper.cpp
   scene/scene.cpp
   scene/scene_generator.cpp
@@ -21,3 +22,20 @@ add_library(pushmog_planner STATIC
 )
 target_include_directories(pushmog_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushmog_planner PRIVATE pushmog_geometry_exact)
+
+# Perception: images to object maps. The only planner part that sees OpenCV, behind the plain
+# value types of pushmog/planner/perception.hpp.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
+add_library(pushmog_perception STATIC
+  perception/image_codec.cpp
+  perception/calibration.cpp
+  perception/table_model.cpp
+  perception/region_split.cpp
+  perception/outline_fit.cpp
+  perception/parallax.cpp
+  perception/perceive.cpp
+)
+target_include_directories(pushmog_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pushmog_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(pushmog_perception PUBLIC pushmog_planner PRIVATE opencv_core opencv_imgproc opencv_imgcodecs
+                                                                           opencv_calib3d opencv_aruco)

@@ -1,3 +1,5 @@
 # The physics bench: the planner's plans executed in MuJoCo, closed loop (issue 4).
 add_subdirectory(world)
 add_subdirectory(bench)
+# The simulated camera: scenes rendered as colour and depth images (issue 5).
+add_subdirectory(camera)

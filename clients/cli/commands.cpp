@@ -1,11 +1,16 @@
 #include "commands.hpp"
 
 #include <chrono>
+#include <cstdint>
+#include <iostream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "pushmog/api/plan_json.hpp"
 #include "pushmog/api/scene_json.hpp"
 #include "pushmog/api/scene_request.hpp"
+#include "pushmog/planner/perception.hpp"
 #include "pushmog/planner/policy.hpp"
 #include "pushmog/planner/scene_generator.hpp"
 #include "text_io.hpp"
@@ -33,6 +38,8 @@ nlohmann::ordered_json plan_json(const api::SceneRequest& request) {
   return api::plan_to_json(request.scene, plan, {elapsed.count(), request.predicted_scenes});
 }
 
+std::string as_text(const std::vector<std::uint8_t>& bytes) { return {bytes.begin(), bytes.end()}; }
+
 }  // namespace
 
 void generate_scene_file(const GenerateCommand& command) {
@@ -52,6 +59,19 @@ void plan_scene_file(const PlanCommand& command) {
   if (command.policy) request.options.policy = *command.policy;
   if (command.seed) request.options.seed = *command.seed;
   write_text("", plan_json(request).dump(command.pretty ? kIndent : -1) + "\n");
+}
+
+void render_scene_file(const RenderCommand& command) {
+  const api::SceneRequest request = api::parse_scene_request_text(read_text(command.scene_path));
+  sim::RenderSettings settings = command.settings;
+  settings.depth = !command.depth_output.empty();
+  const sim::Rendering rendering = sim::render_scene(request.scene, settings);
+  if (!rendering.everything_in_view) {
+    std::cerr << "warning: part of the workspace or a marker lies outside the image\n";
+  }
+  write_text(command.output, as_text(command.jpeg ? perception::encode_jpeg(rendering.colour)
+                                                  : perception::encode_png(rendering.colour)));
+  if (rendering.depth) write_text(command.depth_output, as_text(perception::encode_png(*rendering.depth)));
 }
 
 void plan_demo_scene(const DemoCommand& command) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pushmog/planner/params.hpp"
+#include "pushmog/sim/scene_renderer.hpp"
 
 namespace pushmog::cli {
 
@@ -26,6 +27,17 @@ struct PlanCommand {
   bool pretty = false;
 };
 void plan_scene_file(const PlanCommand& command);
+
+// The scene as the simulated camera sees it: a PNG (or JPEG) and optionally a 16-bit depth PNG.
+// Warns on stderr when part of the workspace or a marker falls outside the image.
+struct RenderCommand {
+  std::string scene_path;  // "-" is stdin
+  std::string output;
+  std::string depth_output;  // no depth image when empty
+  bool jpeg = false;
+  sim::RenderSettings settings;
+};
+void render_scene_file(const RenderCommand& command);
 
 // A generated scene (default generator seed) and its plan, printed indented: what the
 // README's run command shows.

@@ -1,7 +1,8 @@
-// pushmog: generate scenes, plan scene files, print a demo plan.
+// pushmog: generate and render scenes, plan scene files, print a demo plan.
 // Exit codes: 0 done, 1 I/O or internal error, 2 bad input (usage, request, generator params).
 #include <cstdint>
 #include <iostream>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -76,6 +77,29 @@ int main(int argc, char** argv) {
   width_option->needs(height_option);
   height_option->needs(width_option);
 
+  CLI::App* render = scene->add_subcommand("render", "Draw a scene file as the simulated overhead camera sees it");
+  cli::RenderCommand render_command;
+  sim::RenderSettings& render_settings = render_command.settings;
+  double tilt_deg = 0.0, tilt_direction_deg = 0.0;
+  render->add_option("scene", render_command.scene_path, "Scene JSON file, - for stdin")->required();
+  render->add_option("--out,-o", render_command.output, "Colour image file (PNG, or JPEG with --jpeg)")->required();
+  render->add_option("--depth", render_command.depth_output, "Also write a 16-bit depth PNG here");
+  render->add_flag("--jpeg", render_command.jpeg, "Write the colour image as JPEG");
+  render->add_option("--seed", render_settings.seed, "Noise and colour seed")->capture_default_str();
+  render->add_option("--width", render_settings.width, "Image width (pixels)")->capture_default_str();
+  render->add_option("--height", render_settings.height, "Image height (pixels)")->capture_default_str();
+  render->add_option("--mm-per-pixel", render_settings.mm_per_pixel, "Table millimetres per pixel below the camera")
+      ->capture_default_str();
+  render->add_option("--tilt-deg", tilt_deg, "View tilt from vertical (degrees)")->capture_default_str();
+  render->add_option("--tilt-direction-deg", tilt_direction_deg, "Direction the eye moves toward (degrees from +x)")
+      ->capture_default_str();
+  render->add_option("--noise", render_settings.noise_sigma, "Noise sigma (grey levels)")->capture_default_str();
+  render->add_option("--blur", render_settings.blur_sigma, "Optical blur sigma (pixels)")->capture_default_str();
+  render->add_option("--supersampling", render_settings.supersampling, "Samples per pixel along each axis")
+      ->capture_default_str();
+  render->add_option("--depth-noise", render_settings.depth_noise, "Depth noise sigma (m)")->capture_default_str();
+  render->add_option("--depth-scale", render_settings.depth_scale, "Metres per depth unit")->capture_default_str();
+
   CLI::App* plan = app.add_subcommand("plan", "Print the plan of a scene file as JSON");
   cli::PlanCommand plan_command;
   std::string plan_policy;
@@ -108,6 +132,11 @@ int main(int argc, char** argv) {
       generate_command.height = height;
     }
     return run([&] { cli::generate_scene_file(generate_command); });
+  }
+  if (render->parsed()) {
+    render_settings.tilt = tilt_deg * std::numbers::pi / 180.0;
+    render_settings.tilt_direction = tilt_direction_deg * std::numbers::pi / 180.0;
+    return run([&] { cli::render_scene_file(render_command); });
   }
   if (plan->parsed()) {
     if (plan_policy_option->count() > 0) plan_command.policy = planner::policy_from_string(plan_policy);

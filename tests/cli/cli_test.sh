@@ -52,6 +52,22 @@ check "every object grasped once" jq -e '[.steps[] | select(.kind == "grasp") | 
 "$pushmog" demo > "$work/demo.json"
 check "demo plans 34 objects" jq -e '[.clusters[].objects[]] | length == 34' "$work/demo.json"
 
+# Rendering: an RGB PNG of the default 1280 x 720, a 16-bit grey depth PNG, deterministic for a seed.
+png_header() { od -An -tx1 -j12 -N14 "$1" | tr -d ' \n'; }  # IHDR: width, height, bit depth, colour type
+"$pushmog" scene render "$data/scene-small.json" --out "$work/small.png" --depth "$work/small-depth.png"
+check "render exits 0" test $? -eq 0
+check "render writes a PNG" cmp -s -n 8 <(printf '\x89PNG\r\n\x1a\n') "$work/small.png"
+check "render is 1280 x 720 RGB" test "$(png_header "$work/small.png")" = 4948445200000500000002d00802
+check "depth is 1280 x 720 16-bit grey" test "$(png_header "$work/small-depth.png")" = 4948445200000500000002d01000
+"$pushmog" scene render - --out "$work/small-2.png" --width 320 --height 180 --mm-per-pixel 4 --jpeg --tilt-deg 20 < "$data/scene-small.json"
+check "render writes a JPEG" cmp -s -n 2 <(printf '\xff\xd8') "$work/small-2.png"
+"$pushmog" scene render "$data/scene-small.json" --out "$work/again.png" --width 320 --height 180 --mm-per-pixel 4 --seed 3
+"$pushmog" scene render "$data/scene-small.json" --out "$work/again-2.png" --width 320 --height 180 --mm-per-pixel 4 --seed 3
+check "render deterministic" cmp -s "$work/again.png" "$work/again-2.png"
+"$pushmog" scene render "$data/scene-small.json" --out "$work/bad.png" --supersampling 0 2> "$work/err.txt"
+check "bad render settings exit 2" test $? -eq 2
+check "bad render settings named" grep -q 'supersampling' "$work/err.txt"
+
 # Bad input: exit 2, one line naming the pointer.
 printf '%s' '{"objects":[{"id":"x","polygon":[[0.1,0.1],[0.2,0.1],[0.15,0.12],[0.2,0.2],[0.1,0.2]],"height":0.02}]}' > "$work/bad.json"
 "$pushmog" plan "$work/bad.json" > /dev/null 2> "$work/err.txt"

@@ -1,0 +1,422 @@
+// The pipeline from pixels to the object map: the workspace's region of the image, the table
+// model, the foreground, touching objects split, each silhouette fitted with sub-pixel edges,
+// mapped to the table and corrected for the parallax of its top, and its height measured.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "outline_fit.hpp"
+#include "parallax.hpp"
+#include "pushmog/planner/perception.hpp"
+#include "region_split.hpp"
+#include "table_model.hpp"
+
+namespace pushmog::perception {
+namespace {
+
+using planner::Vec2;
+
+// A silhouette has its n edges and two more where the walls turn out of view.
+constexpr int kMaxSilhouetteVertices = 12;
+constexpr int kMaxFootprintVertices = 8;
+// Footprint edges shorter than this (metres) are corners rounded by blur, not edges.
+constexpr double kMinFootprintEdge = 0.0045;
+constexpr double kMinFootprintTurn = 12.0 * CV_PI / 180.0;
+// Walls are seen when the region's dimmer pixels are at least this much darker than its top.
+constexpr double kWallContrast = 0.12;
+constexpr double kMinWallFraction = 0.03;
+// The region is dilated by this margin when cut from the image, so that edge profiles have
+// pixels on both sides.
+constexpr int kCropMargin = 6;
+// Depth readings on an object's top below this count give no height.
+constexpr std::size_t kMinDepthReadings = 10;
+// Without depth an object's height is this uncertain before its walls are measured (metres),
+// and a wall's edge is found to within this many pixels.
+constexpr double kHeightPriorSigma = 0.008;
+constexpr double kWallEdgeSigmaPx = 0.5;
+
+cv::Mat wrap(const ColourImage& image) {
+  return cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bgr.data()));
+}
+
+Vec2 to_table(const planner::Matrix3& image_to_table, cv::Point2d p) {
+  const auto q = planner::apply_homography(image_to_table, {p.x, p.y});
+  return q.value_or(Vec2{std::nan(""), std::nan("")});
+}
+
+double signed_area(const std::vector<Vec2>& polygon) {
+  double twice = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) twice += planner::cross(polygon[i], polygon[(i + 1) % polygon.size()]);
+  return 0.5 * twice;
+}
+
+std::vector<Vec2> counter_clockwise(std::vector<Vec2> polygon) {
+  if (signed_area(polygon) < 0.0) std::reverse(polygon.begin(), polygon.end());
+  return polygon;
+}
+
+std::optional<Vec2> line_intersection(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const Vec2 r = b - a, s = d - c;
+  const double det = planner::cross(r, s);
+  if (std::abs(det) < 1e-12) return std::nullopt;
+  return a + r * (planner::cross(c - a, s) / det);
+}
+
+// Corners rounded into short edges are made sharp again (the neighbouring edges extended),
+// vertices that barely turn are dropped, and the least significant vertices go until at most
+// kMaxFootprintVertices remain.
+std::vector<Vec2> simplify_footprint(std::vector<Vec2> v) {
+  bool changed = true;
+  while (changed && v.size() > 3) {
+    changed = false;
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n && !changed; ++i) {
+      const Vec2 prev = v[(i + n - 1) % n], a = v[i], b = v[(i + 1) % n], next = v[(i + 2) % n];
+      const double turn = std::abs(std::atan2(planner::cross(a - prev, b - a), planner::dot(a - prev, b - a)));
+      if (turn < kMinFootprintTurn) {
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+        changed = true;
+      } else if (planner::norm(b - a) < kMinFootprintEdge) {
+        const auto corner = line_intersection(prev, a, b, next);
+        if (corner && planner::norm(*corner - a) < 3.0 * kMinFootprintEdge) {
+          v[i] = *corner;
+        }
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>((i + 1) % n));
+        changed = true;
+      }
+    }
+  }
+  while (v.size() > static_cast<std::size_t>(kMaxFootprintVertices)) {
+    const std::size_t n = v.size();
+    std::size_t weakest = 0;
+    double least = 1e300;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double area = std::abs(planner::cross(v[i] - v[(i + n - 1) % n], v[(i + 1) % n] - v[i]));
+      if (area < least) {
+        least = area;
+        weakest = i;
+      }
+    }
+    v.erase(v.begin() + static_cast<std::ptrdiff_t>(weakest));
+  }
+  return v;
+}
+
+// Heights above the table of every pixel of `roi` with a depth reading (0 elsewhere).
+cv::Mat heights_from_depth(const DepthImage& depth, const cv::Rect& roi, const planner::CameraModel& camera,
+                           double scale) {
+  const planner::Intrinsics& k = camera.intrinsics;
+  const planner::Matrix3& r = camera.pose.rotation;
+  const planner::Vec3 t = camera.pose.translation;
+  // height = third row of R^T applied to (X_camera - t): the third column of R.
+  const double r13 = r[2], r23 = r[5], r33 = r[8];
+  const double offset = r13 * t.x + r23 * t.y + r33 * t.z;
+  cv::Mat heights(roi.size(), CV_32F, cv::Scalar(0));
+  for (int row = 0; row < roi.height; ++row) {
+    const int v = roi.y + row;
+    const std::uint16_t* values = depth.depth.data() + static_cast<std::ptrdiff_t>(v) * depth.width;
+    auto* out = heights.ptr<float>(row);
+    const double y = (v - k.cy) / k.fy;
+    for (int col = 0; col < roi.width; ++col) {
+      const int u = roi.x + col;
+      if (values[u] == 0) continue;
+      const double z = values[u] * scale;
+      const double x = (u - k.cx) / k.fx;
+      out[col] = static_cast<float>(r13 * x * z + r23 * y * z + r33 * z - offset);
+    }
+  }
+  return heights;
+}
+
+struct TopFace {
+  cv::Mat mask;        // the region's pixels that see the top face
+  bool walls_visible;  // false: the whole region is the top
+};
+
+// Splits a region into its top face and its walls by brightness relative to the table: the
+// top faces the light, the walls do not. Pixels go to the nearest of the top's colour, the
+// walls' and the table's, so that the blend of a wall with the table is not taken for top.
+TopFace top_face(const cv::Mat& region, const cv::Mat& image, const cv::Mat& table) {
+  // The classes are learnt from the interior: the outline's pixels blend with the table.
+  cv::Mat interior;
+  cv::erode(region, interior, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  std::vector<float> ratios;
+  std::vector<cv::Point> pixels;
+  for (int r = 0; r < region.rows; ++r) {
+    for (int c = 0; c < region.cols; ++c) {
+      if (interior.at<std::uint8_t>(r, c) == 0) continue;
+      const cv::Vec3b v = image.at<cv::Vec3b>(r, c);
+      const cv::Vec3f t = table.at<cv::Vec3f>(r, c);
+      ratios.push_back((static_cast<float>(v[0] + v[1] + v[2]) + 1.0F) / (t[0] + t[1] + t[2] + 1.0F));
+      pixels.emplace_back(c, r);
+    }
+  }
+  if (ratios.empty()) return {region, false};
+  // Two-means on the brightness ratio.
+  float threshold = std::accumulate(ratios.begin(), ratios.end(), 0.0F) / static_cast<float>(ratios.size());
+  double low_mean = 0.0, high_mean = 0.0;
+  std::size_t low_count = 0;
+  for (int round = 0; round < 12; ++round) {
+    double low = 0.0, high = 0.0;
+    std::size_t lows = 0;
+    for (float q : ratios) {
+      if (q < threshold) {
+        low += q;
+        ++lows;
+      } else {
+        high += q;
+      }
+    }
+    if (lows == 0 || lows == ratios.size()) break;
+    low_mean = low / static_cast<double>(lows);
+    high_mean = high / static_cast<double>(ratios.size() - lows);
+    low_count = lows;
+    threshold = static_cast<float>(0.5 * (low_mean + high_mean));
+  }
+  const bool walls = static_cast<double>(low_count) >= kMinWallFraction * static_cast<double>(ratios.size()) &&
+                     high_mean - low_mean >= kWallContrast * high_mean;
+  if (!walls) return {region, false};
+  cv::Vec3f top_colour(0, 0, 0), wall_colour(0, 0, 0);
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const cv::Vec3b v = image.at<cv::Vec3b>(pixels[i]);
+    (ratios[i] < threshold ? wall_colour : top_colour) += cv::Vec3f(v[0], v[1], v[2]);
+  }
+  top_colour /= static_cast<float>(ratios.size() - low_count);
+  wall_colour /= static_cast<float>(low_count);
+  cv::Mat top = cv::Mat::zeros(region.size(), CV_8U);
+  for (int r = 0; r < region.rows; ++r) {
+    for (int c = 0; c < region.cols; ++c) {
+      if (region.at<std::uint8_t>(r, c) == 0) continue;
+      const cv::Vec3b b = image.at<cv::Vec3b>(r, c);
+      const cv::Vec3f v(b[0], b[1], b[2]);
+      const double to_top = cv::norm(v - top_colour);
+      if (to_top < cv::norm(v - wall_colour) && to_top < cv::norm(v - table.at<cv::Vec3f>(r, c))) {
+        top.at<std::uint8_t>(r, c) = 255;
+      }
+    }
+  }
+  // The opening cuts off the rims where a wall blends with the table.
+  cv::morphologyEx(top, top, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  return {top, true};
+}
+
+// How far the nadir lies beyond the silhouette, seen from the silhouette's centre: the
+// distance over which the walls show parallax. 0 or less when the object covers the nadir.
+double nadir_gap(const std::vector<Vec2>& silhouette, Vec2 nadir) {
+  Vec2 centre;
+  for (const Vec2 p : silhouette) centre += p;
+  centre = centre / static_cast<double>(silhouette.size());
+  const double distance = planner::norm(nadir - centre);
+  if (distance < 1e-9) return 0.0;
+  const Vec2 u = (nadir - centre) / distance;
+  double extent = -1e300;
+  for (const Vec2 p : silhouette) extent = std::max(extent, planner::dot(p, u));
+  return planner::dot(nadir, u) - extent;
+}
+
+std::vector<cv::Point> outer_contour(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Point> best;
+  double best_area = -1.0;
+  for (auto& c : contours) {
+    const double a = cv::contourArea(c);
+    if (a > best_area) {
+      best_area = a;
+      best = std::move(c);
+    }
+  }
+  return best;
+}
+
+float median(std::vector<float> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+struct Found {
+  PerceivedObject object;
+  cv::Point2d image_centroid;
+};
+
+}  // namespace
+
+Perception perceive(const ColourImage& image, const DepthImage* depth, const CalibrationInput& calibration,
+                    const PerceptionOptions& options) {
+  return perceive(image, depth, calibrate(image, calibration), options);
+}
+
+Perception perceive(const ColourImage& image, const DepthImage* depth, const Calibration& calibration,
+                    const PerceptionOptions& options) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.bgr.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
+    throw PerceptionError("image", "the image buffer does not match its dimensions");
+  }
+  if (depth != nullptr && (depth->width != image.width || depth->height != image.height ||
+                           depth->depth.size() != static_cast<std::size_t>(depth->width) * static_cast<std::size_t>(depth->height))) {
+    throw PerceptionError("depth", "depth is " + std::to_string(depth->width) + "x" + std::to_string(depth->height) +
+                                       " but the colour image is " + std::to_string(image.width) + "x" +
+                                       std::to_string(image.height) + ": they must be aligned, pixel for pixel");
+  }
+  Perception result;
+  result.calibration = calibration;
+  const planner::Matrix3 table_to_image = planner::inverse(calibration.image_to_table);
+
+  // The workspace's quadrilateral in the image.
+  const Vec2 lo = options.region.min, hi = options.region.max;
+  std::vector<cv::Point2d> corners;
+  for (const Vec2 corner : {lo, Vec2{hi.x, lo.y}, hi, Vec2{lo.x, hi.y}}) {
+    const auto p = planner::apply_homography(table_to_image, corner);
+    if (!p || !std::isfinite(p->x) || !std::isfinite(p->y)) {
+      throw PerceptionError("calibration", "the workspace does not project into the image through this calibration");
+    }
+    corners.emplace_back(p->x, p->y);
+  }
+  const cv::Rect bounds = cv::boundingRect(std::vector<cv::Point2f>(corners.begin(), corners.end()));
+  const cv::Rect roi = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, image.width, image.height);
+  if (roi.area() == 0) throw PerceptionError("calibration", "the workspace lies outside the image");
+
+  const cv::Mat colour = wrap(image)(roi);
+  cv::Mat region = cv::Mat::zeros(roi.size(), CV_8U);
+  {
+    constexpr int shift = 4;
+    std::vector<cv::Point> quad;
+    for (const cv::Point2d& p : corners) {
+      quad.emplace_back(static_cast<int>(std::lround((p.x - roi.x) * (1 << shift))),
+                        static_cast<int>(std::lround((p.y - roi.y) * (1 << shift))));
+    }
+    cv::fillConvexPoly(region, quad, cv::Scalar(255), cv::LINE_8, shift);
+  }
+  cv::Mat inner_region;
+  cv::erode(region, inner_region, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+
+  const TableModel table = fit_table_model(colour, region);
+  cv::Mat foreground = foreground_mask(colour, table, region);
+  cv::Mat heights;
+  if (depth != nullptr) {
+    heights = heights_from_depth(*depth, roi, calibration.camera, options.depth_scale);
+  }
+
+  const planner::Vec3 centre = calibration.camera.centre();
+  const Vec2 nadir{centre.x, centre.y};
+  // Pixels per square metre at the workspace centre: turns min_area into pixels.
+  const Vec2 middle = (lo + hi) * 0.5;
+  const auto c0 = planner::apply_homography(table_to_image, middle);
+  const auto cx = planner::apply_homography(table_to_image, middle + Vec2{0.01, 0.0});
+  const auto cy = planner::apply_homography(table_to_image, middle + Vec2{0.0, 0.01});
+  double pixels_per_m2 = 1e6;
+  if (c0 && cx && cy) pixels_per_m2 = std::abs(planner::cross(*cx - *c0, *cy - *c0)) / 1e-4;
+  const double metres_per_pixel = 1.0 / std::sqrt(pixels_per_m2);
+  const int min_pixels = std::max(12, static_cast<int>(0.25 * options.min_area * pixels_per_m2));
+
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8);
+  std::vector<Found> found;
+  for (int label = 1; label < count; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < min_pixels) continue;
+    const cv::Rect box = cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT) - kCropMargin,
+                                  stats.at<int>(label, cv::CC_STAT_TOP) - kCropMargin,
+                                  stats.at<int>(label, cv::CC_STAT_WIDTH) + 2 * kCropMargin,
+                                  stats.at<int>(label, cv::CC_STAT_HEIGHT) + 2 * kCropMargin) &
+                          cv::Rect(0, 0, roi.width, roi.height);
+    const cv::Mat blob = labels(box) == label;
+    const cv::Mat blob_heights = heights.empty() ? cv::Mat() : heights(box);
+    for (const cv::Mat& part : split_region(blob, colour(box), min_pixels)) {
+      std::vector<cv::Point> contour = outer_contour(part);
+      if (contour.size() < 3) continue;
+      // The contour in image coordinates; edge profiles sample the whole image.
+      const cv::Point offset(roi.x + box.x, roi.y + box.y);
+      for (cv::Point& p : contour) p += offset;
+      const auto outline = fit_outline(contour, wrap(image), kMaxSilhouetteVertices);
+      if (!outline) continue;
+
+      std::vector<Vec2> silhouette;
+      for (const cv::Point2d& p : outline->vertices) silhouette.push_back(to_table(calibration.image_to_table, p));
+      silhouette = counter_clockwise(std::move(silhouette));
+      if (std::any_of(silhouette.begin(), silhouette.end(), [](Vec2 p) { return !std::isfinite(p.x + p.y); })) continue;
+
+      PerceivedObject object;
+      const TopFace top = top_face(part, colour(box), table.colour(box));
+      std::vector<float> top_heights;
+      if (!blob_heights.empty()) {
+        for (int r = 0; r < part.rows; ++r)
+          for (int c = 0; c < part.cols; ++c)
+            if (top.mask.at<std::uint8_t>(r, c) != 0 && blob_heights.at<float>(r, c) > 0.0F) {
+              top_heights.push_back(blob_heights.at<float>(r, c));
+            }
+      }
+      // The parallax scale of an object `h` tall, 1 for one at the camera's height or above.
+      const auto scale_of = [&](double h) { return h > 0.0 && h < centre.z ? centre.z / (centre.z - h) : 1.0; };
+      double scale = 1.0;
+      if (top_heights.size() >= kMinDepthReadings) {
+        object.height = median(std::move(top_heights));
+        object.height_source = PerceivedObject::HeightSource::depth;
+        scale = scale_of(object.height);
+      } else {
+        // Without depth the walls measure the scale, well far from the nadir and poorly near
+        // it, where the walls are thin; the default height's scale is the prior they are
+        // weighed against, each by its inverse variance.
+        const double prior = scale_of(options.default_height);
+        const double prior_sigma = kHeightPriorSigma / std::max(centre.z, 1e-3);
+        scale = prior;
+        object.height_source = PerceivedObject::HeightSource::assumed;
+        const double gap = nadir_gap(silhouette, nadir);
+        if (top.walls_visible && gap > 0.0) {
+          std::vector<cv::Point> top_contour = outer_contour(top.mask);
+          for (cv::Point& p : top_contour) p += offset;
+          std::vector<Vec2> top_points;
+          if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices)) {
+            for (const cv::Point2d& p : top_outline->vertices) top_points.push_back(to_table(calibration.image_to_table, p));
+          }
+          if (const auto measured = parallax_scale(silhouette, counter_clockwise(std::move(top_points)), nadir)) {
+            const double measured_sigma = kWallEdgeSigmaPx * metres_per_pixel / gap;
+            const double w_measured = 1.0 / (measured_sigma * measured_sigma);
+            const double w_prior = 1.0 / (prior_sigma * prior_sigma);
+            scale = (*measured * w_measured + prior * w_prior) / (w_measured + w_prior);
+            object.height_source = PerceivedObject::HeightSource::parallax;
+          }
+        }
+        object.height = scale > 1.0 ? centre.z * (1.0 - 1.0 / scale) : options.default_height;
+      }
+      const std::vector<Vec2> footprint =
+          simplify_footprint(counter_clockwise(footprint_from_silhouette(silhouette, nadir, scale)));
+      if (footprint.size() < 3 || signed_area(footprint) < options.min_area) continue;
+      // Restoring corners can leave a vertex a hair inside its neighbours' chord; the hull is
+      // the convex polygon the answer promises.
+      object.polygon = planner::convex_hull(footprint).vertices();
+
+      // Confidence: the edges' contrast and how straight they are; an object cut by the
+      // region's edge is only partly seen.
+      double confidence = std::clamp(outline->contrast / 40.0, 0.0, 1.0) * (1.0 - std::min(1.0, outline->residual_px / 1.5));
+      const cv::Mat touching = part & ~inner_region(box);
+      if (cv::countNonZero(touching) > 0) confidence = std::min(confidence, 0.3);
+      object.confidence = confidence;
+
+      std::vector<cv::Point> simplified;
+      cv::approxPolyDP(contour, simplified, 1.0, true);
+      for (const cv::Point& p : simplified) object.contour_px.push_back({static_cast<double>(p.x), static_cast<double>(p.y)});
+      const cv::Moments m = cv::moments(contour);
+      const cv::Point2d image_centroid = m.m00 > 0 ? cv::Point2d(m.m10 / m.m00, m.m01 / m.m00) : cv::Point2d(contour[0]);
+      found.push_back({std::move(object), image_centroid});
+      if (found.size() > options.max_objects) {
+        throw PerceptionError("image", "more than " + std::to_string(options.max_objects) + " objects found");
+      }
+    }
+  }
+  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
+    return a.image_centroid.y != b.image_centroid.y ? a.image_centroid.y < b.image_centroid.y
+                                                    : a.image_centroid.x < b.image_centroid.x;
+  });
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    found[i].object.id = std::string("p").append(std::to_string(i + 1));
+    result.objects.push_back(std::move(found[i].object));
+  }
+  return result;
+}
+
+}  // namespace pushmog::perception

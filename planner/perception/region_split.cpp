@@ -1,0 +1,191 @@
+#include "region_split.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <opencv2/imgproc.hpp>
+
+namespace pushmog::perception {
+namespace {
+
+// Chromaticity (b, g over b + g + r) spread above which a region may hold two colours, and
+// the distance between two colour centres that makes them two objects.
+constexpr double kColourSpread = 0.02;
+constexpr double kColourSeparation = 0.05;
+// A one-object outline has no concavity deeper than noise; and cuts must leave convex parts.
+constexpr double kMinDefectDepth = 2.5;  // pixels
+constexpr double kMinPartSolidity = 0.9;
+constexpr int kMaxSplitDepth = 6;
+
+double solidity(const std::vector<cv::Point>& contour) {
+  std::vector<cv::Point> hull;
+  cv::convexHull(contour, hull);
+  const double hull_area = cv::contourArea(hull);
+  return hull_area <= 0.0 ? 1.0 : cv::contourArea(contour) / hull_area;
+}
+
+std::vector<cv::Point> largest_contour(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Point> best;
+  double best_area = -1.0;
+  for (auto& c : contours) {
+    const double a = cv::contourArea(c);
+    if (a > best_area) {
+      best_area = a;
+      best = std::move(c);
+    }
+  }
+  return best;
+}
+
+// The connected parts of `mask` of at least `min_pixels`.
+std::vector<cv::Mat> parts_of(const cv::Mat& mask, int min_pixels) {
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 4);
+  std::vector<cv::Mat> parts;
+  for (int label = 1; label < count; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < min_pixels) continue;
+    parts.push_back(labels == label);
+  }
+  return parts;
+}
+
+// Splits by a per-pixel feature into two classes when the region's interior clearly has two;
+// nullopt when it does not. `feature` is CV_32FC(k); `valid` marks pixels that have one.
+std::optional<std::vector<cv::Mat>> split_by_feature(const cv::Mat& region, const cv::Mat& feature,
+                                                     const cv::Mat& valid, double spread, double separation,
+                                                     int min_pixels) {
+  cv::Mat interior;
+  cv::erode(region, interior, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  interior &= valid;
+  const int channels = feature.channels();
+  cv::Mat samples(0, channels, CV_32F);
+  for (int r = 0; r < region.rows; ++r) {
+    for (int c = 0; c < region.cols; ++c) {
+      if (interior.at<std::uint8_t>(r, c) == 0) continue;
+      samples.push_back(cv::Mat(1, channels, CV_32F, const_cast<float*>(feature.ptr<float>(r) + c * channels)));
+    }
+  }
+  if (samples.rows < 2 * min_pixels) return std::nullopt;
+  cv::Mat mean, covariance;
+  cv::calcCovarMatrix(samples, covariance, mean, cv::COVAR_NORMAL | cv::COVAR_ROWS | cv::COVAR_SCALE, CV_64F);
+  cv::Mat eigenvalues;
+  cv::eigen(covariance, eigenvalues);
+  if (std::sqrt(std::max(0.0, eigenvalues.at<double>(0))) < spread) return std::nullopt;
+  cv::Mat labels, centres;
+  cv::kmeans(samples, 2, labels, {cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 1e-4}, 2, cv::KMEANS_PP_CENTERS,
+             centres);
+  if (cv::norm(centres.row(0), centres.row(1)) < separation) return std::nullopt;
+  // Every pixel of the region (edges included) to its nearer centre; the opening then drops
+  // the thin rims that blending with the table gives the wrong class.
+  std::vector<cv::Mat> classes(2);
+  for (cv::Mat& m : classes) m = cv::Mat::zeros(region.size(), CV_8U);
+  for (int r = 0; r < region.rows; ++r) {
+    for (int c = 0; c < region.cols; ++c) {
+      if (region.at<std::uint8_t>(r, c) == 0) continue;
+      const cv::Mat value(1, channels, CV_32F, const_cast<float*>(feature.ptr<float>(r) + c * channels));
+      const int nearer = cv::norm(value, centres.row(0)) <= cv::norm(value, centres.row(1)) ? 0 : 1;
+      classes[static_cast<std::size_t>(nearer)].at<std::uint8_t>(r, c) = 255;
+    }
+  }
+  std::vector<cv::Mat> parts;
+  for (cv::Mat& m : classes) {
+    cv::morphologyEx(m, m, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+    for (cv::Mat& part : parts_of(m, min_pixels)) parts.push_back(std::move(part));
+  }
+  if (parts.size() < 2) return std::nullopt;
+  return parts;
+}
+
+// Cuts a concave region along the straight line that leaves the most convex parts: between
+// its two deepest concavities, or along an edge continued from the deepest one.
+std::optional<std::vector<cv::Mat>> split_by_shape(const cv::Mat& region, int min_pixels) {
+  const std::vector<cv::Point> contour = largest_contour(region);
+  if (contour.size() < 8) return std::nullopt;
+  std::vector<int> hull;
+  cv::convexHull(contour, hull, false, false);
+  if (hull.size() < 3) return std::nullopt;
+  std::vector<cv::Vec4i> defects;
+  try {
+    cv::convexityDefects(contour, hull, defects);
+  } catch (const cv::Exception&) {
+    return std::nullopt;  // a self-touching contour has no defects OpenCV will compute
+  }
+  std::sort(defects.begin(), defects.end(), [](const cv::Vec4i& a, const cv::Vec4i& b) { return a[3] > b[3]; });
+  while (!defects.empty() && defects.back()[3] / 256.0 < kMinDefectDepth) defects.pop_back();
+  if (defects.empty()) return std::nullopt;
+
+  const double diameter = std::hypot(region.cols, region.rows);
+  const auto at = [&](int i) {
+    const int n = static_cast<int>(contour.size());
+    return cv::Point2d(contour[static_cast<std::size_t>(((i % n) + n) % n)]);
+  };
+  const int deepest = defects[0][2];
+  const cv::Point2d corner = at(deepest);
+  std::vector<std::pair<cv::Point2d, cv::Point2d>> cuts;
+  if (defects.size() >= 2) {
+    const cv::Point2d other = at(defects[1][2]);
+    const cv::Point2d d = other - corner;
+    const double length = cv::norm(d);
+    // Two concavities at one point (a corner touching an edge): cut across the neck.
+    const cv::Point2d along = length > 1.0 ? d / length : cv::Point2d(1, 0);
+    cuts.emplace_back(corner - 2.0 * along, other + 2.0 * along);
+  }
+  for (int side : {-1, 1}) {
+    const cv::Point2d d = corner - at(deepest + side * 5);
+    const double length = cv::norm(d);
+    if (length > 0.5) cuts.emplace_back(corner - 1.0 * d / length, corner + diameter * d / length);
+  }
+  const double before = solidity(contour);
+  std::optional<std::vector<cv::Mat>> best;
+  double best_score = before + 0.02;
+  for (const auto& [from, to] : cuts) {
+    cv::Mat cut = region.clone();
+    cv::line(cut, from, to, cv::Scalar(0), 2, cv::LINE_8);
+    std::vector<cv::Mat> parts = parts_of(cut, min_pixels);
+    if (parts.size() < 2) continue;
+    double score = 1.0;
+    for (const cv::Mat& part : parts) score = std::min(score, solidity(largest_contour(part)));
+    if (score >= kMinPartSolidity && score > best_score) {
+      best_score = score;
+      best = std::move(parts);
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<cv::Mat> split_region(const cv::Mat& region, const cv::Mat& image, int min_pixels) {
+  cv::Mat chroma(image.size(), CV_32FC2);
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      const cv::Vec3b v = image.at<cv::Vec3b>(r, c);
+      const float sum = static_cast<float>(v[0]) + v[1] + v[2] + 1.0F;
+      chroma.at<cv::Vec2f>(r, c) = {v[0] / sum, v[1] / sum};
+    }
+  }
+  const cv::Mat everywhere(image.size(), CV_8U, cv::Scalar(255));
+
+  std::vector<std::pair<cv::Mat, int>> work{{region, 0}};
+  std::vector<cv::Mat> objects;
+  while (!work.empty()) {
+    auto [mask, depth] = std::move(work.back());
+    work.pop_back();
+    std::optional<std::vector<cv::Mat>> parts;
+    if (depth < kMaxSplitDepth) {
+      parts = split_by_feature(mask, chroma, everywhere, kColourSpread, kColourSeparation, min_pixels);
+      if (!parts) parts = split_by_shape(mask, min_pixels);
+    }
+    if (!parts) {
+      objects.push_back(std::move(mask));
+      continue;
+    }
+    for (cv::Mat& part : *parts) work.emplace_back(std::move(part), depth + 1);
+  }
+  return objects;
+}
+
+}  // namespace pushmog::perception
