@@ -2,13 +2,18 @@
 add_library(pushmog_api STATIC
   src/errors.cpp
   src/json_text.cpp
+  src/field_reader.cpp
   src/scene_request.cpp
   src/scene_json.cpp
   src/plan_json.cpp
   src/grasps_request.cpp
+  src/perception_request.cpp
+  src/perceived_scene.cpp
+  src/perception_json.cpp
 )
 target_include_directories(pushmog_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pushmog_api PUBLIC pushmog_planner nlohmann_json::nlohmann_json)
+# pushmog_perception keeps OpenCV private: the api sees only its plain value types.
+target_link_libraries(pushmog_api PUBLIC pushmog_planner pushmog_perception nlohmann_json::nlohmann_json)
 
 # The published contract: openapi.yaml converted to JSON at build time and compiled in
 # (pushmog::api::openapi_json(), served at GET /v1/openapi.json). Debian's own python3 with

@@ -18,19 +18,25 @@ info:
       behind a load balancer are interchangeable. The same request gives the same plan (but for
       `planning_ms`).
     - Requests with a body must send `Content-Type: application/json` (parameters such as
-      `; charset=utf-8` are accepted); anything else is 415. A body may be sent with
+      `; charset=utf-8` are accepted); anything else is 415. `POST /v1/perceive` takes an
+      image instead (`image/png`, `image/jpeg`, or `multipart/form-data` with the parts
+      `image`, `depth` and `request`), and `POST /v1/plan` takes either. A body may be sent with
       `Content-Encoding: gzip`, `deflate` or `br`; the body limit applies to the decoded body.
       Answers are `application/json`, errors `application/problem+json` (RFC 9457) listing
-      every bad field by JSON pointer.
+      every bad field by JSON pointer (in an image request, pointers name the JSON part's
+      fields, and `/image`, `/depth` and `/calibration` the parts perception blames).
     - `X-Request-ID` is echoed on every answer when the request sends a valid one (1 to 128
       visible ASCII characters), generated otherwise (also for a request refused before its
       headers are read), and written in the access log.
     - An unknown path answers 404 and a known path with another method (or a method the HTTP
       layer does not know) 405 with an `Allow` header, both with a problem body
       (`components.responses.NotFound` and `components.responses.MethodNotAllowed`).
-    - Input limits (server flags, defaults shown): body 8 MiB (`--max-body-bytes`), nesting
-      depth 32, 20,000 objects (`--max-objects`), 64 vertices per polygon (`--max-vertices`),
-      coordinates and lengths within 100 m, ids of at most 256 bytes.
+    - Input limits (server flags, defaults shown): body 8 MiB (`--max-body-bytes`, also the
+      JSON part of an image request), image or multipart body 32 MiB (`--max-image-bytes`),
+      images of at most 8192 pixels a side (`--max-image-side`) and 16,777,216 pixels
+      (`--max-image-pixels`), nesting depth 32, 20,000 objects (`--max-objects`), 64 vertices
+      per polygon (`--max-vertices`), coordinates and lengths within 100 m, ids of at most 256
+      bytes.
     - Clients should ignore answer fields they do not know: later minor versions may add some.
 servers:
   - url: http://127.0.0.1:8080
@@ -38,6 +44,8 @@ servers:
 tags:
   - name: planning
     description: Plans for a scene; every planning route takes the same scene request.
+  - name: perception
+    description: The scene seen by an overhead camera, from its image.
   - name: operation
     description: Health, metrics, version and this document.
 paths:
@@ -45,15 +53,43 @@ paths:
     post:
       tags: [planning]
       operationId: plan
-      summary: The full plan of a scene
+      summary: The full plan of a scene, sent or seen
       description: |
         Clusters, then the ordered steps (for `push-mog` each cluster's fork pushes, then its
         grasps) and summary metrics: the wire contract of `tests/data/plan-small.json`.
+
+        The scene is the body (`application/json`), or it is perceived from an image first
+        (`image/png`, `image/jpeg` or `multipart/form-data`, as for `POST /v1/perceive`): the
+        answer is then the plan of the perceived scene, with the scene itself as
+        `perceived_scene`. `deadline_ms` covers perception too.
       parameters:
         - $ref: '#/components/parameters/RequestId'
         - $ref: '#/components/parameters/ContentEncoding'
       requestBody:
-        $ref: '#/components/requestBodies/Scene'
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SceneRequest'
+            examples:
+              example-scene:
+                $ref: '#/components/examples/SceneSmall'
+          image/png: &image-png
+            schema:
+              $ref: '#/components/schemas/ImageBytes'
+          image/jpeg: &image-jpeg
+            schema:
+              $ref: '#/components/schemas/ImageBytes'
+          multipart/form-data: &image-multipart
+            schema:
+              $ref: '#/components/schemas/ImageParts'
+            encoding:
+              image:
+                contentType: image/png, image/jpeg
+              depth:
+                contentType: image/png
+              request:
+                contentType: application/json
       responses:
         '200':
           description: The plan.
@@ -68,7 +104,62 @@ paths:
                 example-scene:
                   $ref: '#/components/examples/PlanSmall'
         '400':
-          $ref: '#/components/responses/MalformedJson'
+          $ref: '#/components/responses/MalformedJsonOrImage'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/InvalidRequest'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+  /v1/perceive:
+    post:
+      tags: [perception]
+      operationId: perceive
+      summary: The objects on the table, seen in an overhead image
+      description: |
+        The body is the colour image (`image/png` or `image/jpeg`), or `multipart/form-data`
+        with the parts `image` (required, `image/png` or `image/jpeg`), `depth` (optional, a
+        16-bit single-channel PNG aligned with the image: value x `perception.depth_scale` =
+        metres along the optical axis, 0 = no reading) and `request` (optional, the JSON part:
+        `application/json`, or no Content-Type). The image's format is read from its bytes.
+
+        The camera is calibrated from the ArUco markers (by default ids 0-3 of 4X4_50, 5 cm,
+        just outside the workspace's corners), unless the JSON part gives `image_to_table` or
+        `table_pose`. Objects are looked for inside the workspace. The answer is the perceived
+        scene in the form of a scene request, so that it can be posted to the planning routes
+        as it is; objects that cannot be planned for (not wholly inside the workspace,
+        overlapping one found before them, an unusable outline) are left out and listed in
+        `rejected` with the reason.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+        - $ref: '#/components/parameters/ContentEncoding'
+      requestBody:
+        required: true
+        content:
+          image/png: *image-png
+          image/jpeg: *image-jpeg
+          multipart/form-data: *image-multipart
+      responses:
+        '200':
+          description: The perceived scene.
+          headers:
+            X-Request-ID:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PerceivedScene'
+              examples:
+                example-scene:
+                  $ref: '#/components/examples/PerceivedSmall'
+        '400':
+          $ref: '#/components/responses/MalformedJsonOrImage'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -477,6 +568,33 @@ components:
             errors:
               - pointer: ''
                 message: 'malformed JSON at byte 14: parse error at line 1, column 14: syntax error while parsing value - unexpected end of input; expected ''['', ''{'', or a literal'
+    MalformedJsonOrImage:
+      description: |
+        Malformed or truncated JSON (the body, or an image request's JSON part), nesting deeper
+        than 32 levels, a body that is not a JSON object (`type` .../malformed-json); an image
+        or depth part that will not be decoded: not PNG or JPEG, truncated, corrupt, of zero
+        size, over the image limits (`--max-image-side`, `--max-image-pixels`, read from the
+        header before decoding), a depth image that is not a 16-bit single-channel PNG (`type`
+        .../invalid-image, the pointer `/image` or `/depth`); a body that cannot be read as
+        HTTP/1.1, or multipart/form-data without a boundary or with broken framing (`type`
+        .../bad-request).
+      headers:
+        X-Request-ID:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          example:
+            type: https://pushmog.dev/problems/invalid-image
+            title: Invalid image
+            status: 400
+            detail: the image cannot be decoded
+            instance: /v1/perceive
+            request_id: 3f2a9c1e5b7d4a60
+            errors:
+              - pointer: /image
+                message: image is 100000x100000, over the limit of 8192 pixels a side and 16777216 pixels in all
     BadRequest:
       description: |
         Not readable as HTTP/1.1: a broken request line or headers, a truncated body or broken
@@ -512,8 +630,10 @@ components:
             $ref: '#/components/schemas/Problem'
     PayloadTooLarge:
       description: |
-        Body over the limit (default 8 MiB, `--max-body-bytes`), counted after decoding its
-        `Content-Encoding`, on any route (`type` .../payload-too-large).
+        Body over the limit (default 8 MiB, `--max-body-bytes`; an image or multipart body 32
+        MiB, `--max-image-bytes`; an image request's JSON part 8 MiB, pointer `/request`),
+        counted after decoding its `Content-Encoding`, on any route, or a multipart body of more
+        than 8 parts (`type` .../payload-too-large). The answer carries `Connection: close`.
       headers:
         X-Request-ID:
           $ref: '#/components/headers/RequestId'
@@ -523,8 +643,10 @@ components:
             $ref: '#/components/schemas/Problem'
     UnsupportedMediaType:
       description: |
-        Content type other than `application/json`, or none, or a `Content-Encoding` other than
-        gzip, deflate and br (`type` .../unsupported-media-type).
+        Content type other than the route takes (`application/json`; for `POST /v1/perceive`
+        `image/png`, `image/jpeg` or `multipart/form-data`; `POST /v1/plan` takes all four), or
+        none, a multipart part of a type it does not take (the pointer names the part), or a
+        `Content-Encoding` other than gzip, deflate and br (`type` .../unsupported-media-type).
       headers:
         X-Request-ID:
           $ref: '#/components/headers/RequestId'
@@ -537,7 +659,12 @@ components:
         Well-formed JSON that is not a valid request: wrong types, unknown fields, numbers out of
         range, non-convex, self-intersecting or overlapping polygons, objects outside the
         workspace, duplicate ids, too many objects or vertices (`type` .../invalid-request).
-        `errors` lists every problem with the JSON pointer of its field.
+        `errors` lists every problem with the JSON pointer of its field. For an image request
+        also: an unknown, repeated or missing multipart part (pointer `/image`, `/depth`,
+        `/request` or the unknown part's name), and a decoded image that cannot be used:
+        markers not found and no calibration given (`/calibration`), a calibration that does
+        not map the table in front of the camera (`/calibration`), a depth image of another
+        size than the colour image (`/depth`).
       headers:
         X-Request-ID:
           $ref: '#/components/headers/RequestId'
@@ -638,6 +765,18 @@ components:
         height:
           $ref: '#/components/schemas/Length'
           description: Height above the table (metres).
+        confidence:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: What a /v1/perceive answer adds; checked for its type, otherwise ignored.
+        height_source:
+          type: string
+          enum: [depth, parallax, assumed]
+          description: What a /v1/perceive answer adds; checked for its type, otherwise ignored.
+        contour_px:
+          $ref: '#/components/schemas/PixelOutline'
+          description: What a /v1/perceive answer adds; checked for its type, otherwise ignored.
     Gripper:
       type: object
       description: |
@@ -865,7 +1004,10 @@ components:
       description: |
         A scene and how to plan it. Everything but `objects` has a default: the Robotiq 2F-85
         gripper, workspace [0, 0]..[0.6, 0.4], bin [0.75, 0.2], policy `push-mog`, the planner's
-        default options. Unknown fields are refused (422).
+        default options. Unknown fields are refused (422), but for the ones a /v1/perceive answer
+        adds (`calibration`, `image`, `perception_ms`, `rejected`; per object `confidence`,
+        `height_source`, `contour_px`): they are checked for their type and otherwise ignored,
+        so that the answer can be posted as it is.
       additionalProperties: false
       required: [objects]
       properties:
@@ -883,6 +1025,19 @@ components:
           $ref: '#/components/schemas/Options'
         deadline_ms:
           $ref: '#/components/schemas/DeadlineMs'
+        calibration:
+          type: object
+          description: Ignored (a /v1/perceive answer's calibration).
+        image:
+          type: object
+          description: Ignored (a /v1/perceive answer's image size).
+        perception_ms:
+          type: number
+          minimum: 0
+          description: Ignored (a /v1/perceive answer's time).
+        rejected:
+          type: array
+          description: Ignored (the objects a /v1/perceive answer left out).
     GraspsRequest:
       type: object
       description: |
@@ -918,6 +1073,190 @@ components:
               minLength: 1
               maxLength: 256
               description: The id of an object of `objects`.
+
+    ImageBytes:
+      type: string
+      description: |
+        The image file's bytes: a PNG or JPEG (grey, colour, with alpha, 8- or 16-bit), its
+        format read from the bytes. At most 8192 pixels a side and 16,777,216 pixels
+        (`--max-image-side`, `--max-image-pixels`).
+    ImageParts:
+      type: object
+      description: The parts of a multipart/form-data image request.
+      required: [image]
+      properties:
+        image:
+          type: string
+          description: The colour image (image/png or image/jpeg).
+        depth:
+          type: string
+          description: |
+            Optional: a 16-bit single-channel PNG of the image's size, aligned with it; value x
+            `perception.depth_scale` = metres along the optical axis, 0 = no reading. Without
+            it, heights come from the parallax of the objects' tops, or `default_height`.
+        request:
+          $ref: '#/components/schemas/PerceptionRequest'
+    PerceptionRequest:
+      type: object
+      description: |
+        The JSON part of an image request: how the camera relates to the table, how the image
+        is read, and every field of a scene request but `objects`, which come from the image.
+        Every field is optional. Unknown fields are refused (422).
+      additionalProperties: false
+      properties:
+        calibration:
+          $ref: '#/components/schemas/CalibrationInput'
+        perception:
+          $ref: '#/components/schemas/PerceptionOptions'
+        gripper:
+          $ref: '#/components/schemas/Gripper'
+        workspace:
+          $ref: '#/components/schemas/Workspace'
+          description: The workspace; objects are looked for inside it, and the default markers go around it.
+        bin:
+          $ref: '#/components/schemas/Bin'
+        policy:
+          $ref: '#/components/schemas/Policy'
+        options:
+          $ref: '#/components/schemas/Options'
+        deadline_ms:
+          $ref: '#/components/schemas/DeadlineMs'
+    Matrix3:
+      type: array
+      description: A 3x3 matrix, row by row.
+      minItems: 3
+      maxItems: 3
+      items:
+        type: array
+        minItems: 3
+        maxItems: 3
+        items:
+          type: number
+    CalibrationInput:
+      type: object
+      description: |
+        How the image relates to the table. With neither `image_to_table` nor `table_pose`,
+        the markers are found in the image (the default). `intrinsics`, when given, make the
+        camera centre exact (parallax correction of object tops); otherwise square pixels, the
+        principal point at the image centre and a 70 degree horizontal field of view are assumed.
+      additionalProperties: false
+      properties:
+        markers:
+          $ref: '#/components/schemas/MarkerLayout'
+        image_to_table:
+          $ref: '#/components/schemas/Matrix3'
+          description: |
+            A homography from pixels to table metres (not singular): the `calibration.image_to_table`
+            of an earlier answer, to skip the marker search with a fixed camera. Not with
+            `table_pose` or `markers`.
+        intrinsics:
+          $ref: '#/components/schemas/Intrinsics'
+        table_pose:
+          $ref: '#/components/schemas/TablePose'
+    MarkerLayout:
+      type: object
+      description: |
+        The ArUco markers lying flat on the table, edges along the table's axes, each one's
+        top-left corner (as drawn) toward -x, +y. What is not given is the default layout's:
+        4X4_50, 5 cm, ids 0-3 just outside the workspace's corners (0 at min x min y, then
+        counter-clockwise). Not with `image_to_table` or `table_pose`.
+      additionalProperties: false
+      properties:
+        dictionary:
+          type: string
+          minLength: 1
+          maxLength: 64
+          description: An OpenCV predefined dictionary, such as 4X4_50, 5X5_100, 6X6_250.
+          default: 4X4_50
+        size:
+          $ref: '#/components/schemas/Length'
+          description: Side of the black square (metres).
+          default: 0.05
+        placements:
+          type: array
+          minItems: 1
+          maxItems: 1000
+          description: Where each marker lies; ids unique.
+          items:
+            type: object
+            additionalProperties: false
+            required: [id, centre]
+            properties:
+              id:
+                type: integer
+                minimum: 0
+                maximum: 999
+              centre:
+                $ref: '#/components/schemas/Point'
+                description: The marker's centre (metres, table frame).
+    Intrinsics:
+      type: object
+      description: Pinhole intrinsics of the undistorted image (pixels).
+      additionalProperties: false
+      required: [fx, fy, cx, cy]
+      properties:
+        fx:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        fy:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        cx:
+          type: number
+          minimum: -1000000
+          maximum: 1000000
+        cy:
+          type: number
+          minimum: -1000000
+          maximum: 1000000
+    TablePose:
+      type: object
+      description: |
+        The table frame to the camera frame, X_camera = rotation x X_table + translation (OpenCV
+        camera axes: x right, y down, z along the view). Needs `intrinsics`; not with
+        `image_to_table`.
+      additionalProperties: false
+      required: [rotation, translation]
+      properties:
+        rotation:
+          $ref: '#/components/schemas/Matrix3'
+          description: A rotation matrix (orthonormal within 1e-6, determinant +1).
+        translation:
+          type: array
+          description: '[x, y, z] (metres).'
+          minItems: 3
+          maxItems: 3
+          items:
+            $ref: '#/components/schemas/Coordinate'
+    PerceptionOptions:
+      type: object
+      description: How the image is read; every field optional (defaults shown).
+      additionalProperties: false
+      properties:
+        depth_scale:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          description: Metres per depth unit, in (0, 1].
+          default: 0.001
+        default_height:
+          $ref: '#/components/schemas/Length'
+          description: The height reported when neither depth nor parallax measures it (metres).
+          default: 0.03
+        min_area:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          description: Smaller regions are noise, not objects (square metres), in (0, 1].
+          default: 0.00015
+        max_objects:
+          type: integer
+          minimum: 1
+          maximum: 20000
+          description: The most objects reported (at most `--max-objects`).
+          default: 1000
 
     # ----------------------------------------------------------------- answers
     Position:
@@ -1133,6 +1472,9 @@ components:
             $ref: '#/components/schemas/Step'
         metrics:
           $ref: '#/components/schemas/PlanMetrics'
+        perceived_scene:
+          $ref: '#/components/schemas/PerceivedScene'
+          description: When the request was an image, the scene perceived in it and planned for.
     ClustersAnswer:
       type: object
       required: [policy, clusters, metrics]
@@ -1207,6 +1549,159 @@ components:
         metrics:
           $ref: '#/components/schemas/PlanMetrics'
 
+    PixelOutline:
+      type: array
+      description: An outline found in the image, [u, v] pixels (u right, v down).
+      items:
+        type: array
+        prefixItems:
+          - type: number
+          - type: number
+        minItems: 2
+        maxItems: 2
+        items: false
+    PerceivedObject:
+      type: object
+      description: An object of the scene as perception found it, in the form of a scene request's object.
+      required: [id, polygon, height, confidence, height_source, contour_px]
+      properties:
+        id:
+          type: string
+          description: p1, p2, ... in image order.
+        polygon:
+          type: array
+          description: The footprint (metres, table frame), convex, counter-clockwise, 3 to 8 vertices.
+          minItems: 3
+          items:
+            $ref: '#/components/schemas/Position'
+        height:
+          type: number
+          exclusiveMinimum: 0
+          description: Height above the table (metres).
+        confidence:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: How well the polygon explains the pixels.
+        height_source:
+          type: string
+          enum: [depth, parallax, assumed]
+          description: |
+            `depth`: from the depth image; `parallax`: from the offset of the top's outline
+            against the footprint; `assumed`: `perception.default_height`.
+        contour_px:
+          $ref: '#/components/schemas/PixelOutline'
+    RejectedObject:
+      type: object
+      description: An object perception found but the scene leaves out, with the reason.
+      required: [id, polygon, reason]
+      properties:
+        id:
+          type: string
+        polygon:
+          type: array
+          description: The footprint as found (metres, table frame).
+          items:
+            $ref: '#/components/schemas/Position'
+        reason:
+          type: string
+          description: 'Why, naming the field ("polygon: outside the workspace [0, 0]..[0.6, 0.4]").'
+    PerceivedCalibration:
+      type: object
+      description: The calibration perception used.
+      required: [source, image_to_table, intrinsics, intrinsics_given, camera_centre, marker_ids,
+                 reprojection_error_px]
+      properties:
+        source:
+          type: string
+          enum: [markers, homography, camera_pose]
+          description: What it came from (the markers found, or the JSON part's image_to_table or table_pose).
+        image_to_table:
+          $ref: '#/components/schemas/Matrix3'
+          description: |
+            The homography from pixels to table metres, its entries in full precision: send it
+            back as `calibration.image_to_table` to skip the marker search.
+        intrinsics:
+          type: object
+          description: The intrinsics used (pixels), given or nominal.
+          required: [fx, fy, cx, cy]
+          properties:
+            fx:
+              type: number
+            fy:
+              type: number
+            cx:
+              type: number
+            cy:
+              type: number
+        intrinsics_given:
+          type: boolean
+          description: False when the intrinsics are the nominal ones (70 degree field of view).
+        camera_centre:
+          type: array
+          description: The centre of projection in the table frame [x, y, z] (metres).
+          prefixItems:
+            - type: number
+            - type: number
+            - type: number
+          minItems: 3
+          maxItems: 3
+          items: false
+        marker_ids:
+          type: array
+          description: The markers found and used, ascending (empty without markers).
+          items:
+            type: integer
+            minimum: 0
+        reprojection_error_px:
+          type: number
+          minimum: 0
+          description: RMS of the markers' corners through the homography (pixels; 0 without markers).
+    PerceivedScene:
+      type: object
+      description: |
+        The answer of POST /v1/perceive: the scene perceived, in the form of a scene request
+        (post it to the planning routes as it is), with what perception adds.
+      required: [objects, gripper, workspace, bin, policy, rejected, calibration, image, perception_ms]
+      properties:
+        objects:
+          type: array
+          description: The objects kept, which the planner takes as they are.
+          items:
+            $ref: '#/components/schemas/PerceivedObject'
+        gripper:
+          $ref: '#/components/schemas/Gripper'
+        workspace:
+          $ref: '#/components/schemas/Workspace'
+        bin:
+          $ref: '#/components/schemas/Bin'
+        policy:
+          $ref: '#/components/schemas/Policy'
+        options:
+          $ref: '#/components/schemas/Options'
+          description: The JSON part's options that differ from the defaults, when any do.
+        rejected:
+          type: array
+          description: The objects found but left out, in image order.
+          items:
+            $ref: '#/components/schemas/RejectedObject'
+        calibration:
+          $ref: '#/components/schemas/PerceivedCalibration'
+        image:
+          type: object
+          required: [width, height]
+          properties:
+            width:
+              type: integer
+              minimum: 1
+            height:
+              type: integer
+              minimum: 1
+        perception_ms:
+          type: number
+          minimum: 0
+          description: Time decoding and perceiving took (milliseconds).
+
     Health:
       type: object
       required: [status]
@@ -1266,6 +1761,7 @@ components:
           format: uri
           enum:
             - https://pushmog.dev/problems/malformed-json
+            - https://pushmog.dev/problems/invalid-image
             - https://pushmog.dev/problems/bad-request
             - https://pushmog.dev/problems/not-found
             - https://pushmog.dev/problems/method-not-allowed
@@ -1361,3 +1857,40 @@ components:
             closed_width: 0.030941
             feasible: true
         metrics: {clusters: 2, pushes: 1, trips: 2, expected_opt: 1.5, planning_ms: 0.4, infeasible_grasps: 0}
+    PerceivedSmall:
+      summary: The example scene perceived in tests/data/scene-small.png (contours shortened)
+      value:
+        objects:
+          - id: p1
+            polygon: [[0.451895, 0.322101], [0.435906, 0.308298], [0.440019, 0.289898], [0.465013, 0.291784], [0.470064, 0.310004]]
+            height: 0.035011
+            confidence: 0.959242
+            height_source: parallax
+            contour_px: [[817.0, 245.0], [799.0, 233.0], [797.0, 233.0], [776.0, 252.0]]
+          - id: p2
+            polygon: [[0.282378, 0.183921], [0.282342, 0.21595], [0.25032, 0.215992], [0.244797, 0.201761], [0.24502, 0.198025], [0.250453, 0.183932]]
+            height: 0.03
+            confidence: 0.946755
+            height_source: assumed
+            contour_px: [[588.0, 344.0], [583.0, 356.0], [583.0, 364.0], [588.0, 376.0]]
+          - id: p3
+            polygon: [[0.215171, 0.18492], [0.215116, 0.214916], [0.185543, 0.21495], [0.185492, 0.18497]]
+            height: 0.032241
+            confidence: 0.980436
+            height_source: parallax
+            contour_px: [[521.0, 345.0], [522.0, 376.0], [555.0, 375.0], [555.0, 345.0]]
+        gripper: {max_opening: 0.085, pad_width: 0.022, pad_thickness: 0.008, push_opening_fraction: 0.3}
+        workspace: {min: [0.0, 0.0], max: [0.6, 0.4]}
+        bin: {position: [0.75, 0.2]}
+        policy: push-mog
+        rejected: []
+        calibration:
+          source: markers
+          image_to_table: [[0.0009998074019948319, 4.445691781059628e-08, -0.3397997056018286], [2.381541720979036e-08, -0.001000321210891088, 0.5600340536641752], [1.7775931849033185e-07, 9.377802378509755e-08, 0.9998870874441661]]
+          intrinsics: {fx: 914.014724, fy: 914.014724, cx: 640.0, cy: 360.0}
+          intrinsics_given: false
+          camera_centre: [0.30041, 0.199735, 0.914026]
+          marker_ids: [0, 1, 2, 3]
+          reprojection_error_px: 0.198205
+        image: {width: 1280, height: 720}
+        perception_ms: 35.2

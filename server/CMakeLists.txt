@@ -4,6 +4,7 @@ add_library(pushmog_server STATIC
   src/http_hooks.cpp
   src/log.cpp
   src/metrics_registry.cpp
+  src/perception_routes.cpp
   src/planning_routes.cpp
   src/request_body.cpp
   src/problem.cpp

@@ -1,5 +1,5 @@
-// What the request readers share: RFC 6901 pointers and the capped list of problems found, so
-// that every reader reports in the same words and a client fixes its request in one round trip.
+// What the request readers share: pointers and the capped list of problems found, so that every
+// reader reports in the same words and a client fixes its request in one round trip.
 #pragma once
 
 #include <cstddef>
@@ -9,27 +9,12 @@
 #include <vector>
 
 #include "pushmog/api/errors.hpp"
+#include "pushmog/api/json_pointer.hpp"
 
 namespace pushmog::api::detail {
 
-// RFC 6901: "~" and "/" inside a key are written "~0" and "~1".
-inline std::string child(const std::string& pointer, std::string_view key) {
-  std::string result = pointer + "/";
-  for (const char c : key) {
-    if (c == '~') {
-      result += "~0";
-    } else if (c == '/') {
-      result += "~1";
-    } else {
-      result += c;
-    }
-  }
-  return result;
-}
-
-inline std::string child(const std::string& pointer, std::size_t index) {
-  return pointer + "/" + std::to_string(index);
-}
+inline std::string child(const std::string& pointer, std::string_view key) { return child_pointer(pointer, key); }
+inline std::string child(const std::string& pointer, std::size_t index) { return child_pointer(pointer, index); }
 
 class Problems {
  public:

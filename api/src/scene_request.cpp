@@ -5,17 +5,19 @@
 #include "pushmog/api/scene_request.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "field_reader.hpp"
 #include "option_fields.hpp"
 #include "problems.hpp"
 #include "pushmog/api/errors.hpp"
@@ -28,15 +30,10 @@ namespace {
 
 using Json = nlohmann::json;
 using detail::child;
+using detail::format_number;
+using detail::ObjectSource;
 using detail::Problems;
 using planner::Vec2;
-
-// Shortest text that reads back as the same double.
-std::string format_number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 // One object that passed the api's own checks, remembered with its index in the request.
 struct ReadObject {
@@ -45,19 +42,30 @@ struct ReadObject {
   planner::ConvexPolygon polygon;
 };
 
-class RequestReader {
- public:
-  RequestReader(const Limits& limits, Problems& problems) : limits_(limits), problems_(problems) {}
+constexpr std::array<std::string_view, 6> kSceneFields{"gripper", "workspace", "bin", "policy", "options",
+                                                        "deadline_ms"};
 
-  SceneRequest read(const Json& request, std::initializer_list<std::string_view> extra_fields) {
+constexpr std::array<std::string_view, 3> kHeightSources{"depth", "parallax", "assumed"};
+
+bool one_of(std::string_view key, std::span<const std::string_view> names) {
+  return std::find(names.begin(), names.end(), key) != names.end();
+}
+
+class RequestReader : detail::FieldReader {
+ public:
+  RequestReader(const Limits& limits, Problems& problems) : FieldReader(limits, problems) {}
+
+  SceneRequest read(const Json& request, std::initializer_list<std::string_view> extra_fields,
+                    ObjectSource source) {
     if (!request.is_object()) {
-      problems_.add("", "must be an object");
-      problems_.throw_if_any();
+      problems().add("", "must be an object");
+      problems().throw_if_any();
     }
-    reject_unknown(request, "", {"objects", "gripper", "workspace", "bin", "policy", "options", "deadline_ms"},
-                   extra_fields);
+    const bool objects_sent = source == ObjectSource::request;
+    check_top_level(request, extra_fields, objects_sent);
     SceneRequest result;
-    const std::optional<std::vector<ReadObject>> objects = read_objects(request);
+    const std::optional<std::vector<ReadObject>> objects =
+        objects_sent ? read_objects(request) : std::optional<std::vector<ReadObject>>{};
     // Objects in the request, valid or not (set only when `objects` is a usable array).
     const std::size_t object_count = objects ? member(request, "objects")->size() : 0;
     planner::Workspace workspace;
@@ -66,22 +74,23 @@ class RequestReader {
     if (const Json* value = member(request, "bin")) read_bin(*value, bin);
     if (const Json* value = member(request, "policy")) read_policy(*value, result.options.policy);
 
-    const std::size_t problems_before_parameters = problems_.count();
+    const std::size_t problems_before_parameters = problems().count();
     if (const Json* value = member(request, "gripper")) read_gripper(*value, result.options.gripper);
     if (const Json* value = member(request, "options")) {
       read_options(*value, result.options, result.predicted_scenes);
     }
-    if (result.predicted_scenes && object_count > limits_.max_objects_with_predicted_scenes) {
-      problems_.add("/options/predicted_scenes",
-                    "only for scenes of at most " +
-                        std::to_string(limits_.max_objects_with_predicted_scenes) + " objects");
+    if (result.predicted_scenes && object_count > limits().max_objects_with_predicted_scenes) {
+      problems().add("/options/predicted_scenes", detail::predicted_scenes_limit(limits()));
     }
     // The planner's own rules run only on parameters that passed the api's, so that one
     // mistake is not reported twice.
-    if (problems_.count() == problems_before_parameters) check_with_planner(result.options);
+    if (problems().count() == problems_before_parameters) check_with_planner(result.options);
     if (const Json* value = member(request, "deadline_ms")) result.deadline = read_deadline(*value);
 
-    if (objects && workspace_valid) {
+    if (!objects_sent) {
+      result.scene.workspace = workspace;
+      result.scene.bin = bin;
+    } else if (objects && workspace_valid) {
       const bool workspace_given = member(request, "workspace") != nullptr;
       result.scene = build(*objects, object_count, workspace, workspace_given, bin);
     }
@@ -89,90 +98,44 @@ class RequestReader {
   }
 
  private:
-  static const Json* member(const Json& object, std::string_view name) {
-    const auto found = object.find(name);
-    return found == object.end() ? nullptr : &*found;
-  }
-
-  void reject_unknown(const Json& object, const std::string& pointer,
-                      std::initializer_list<std::string_view> known,
-                      std::initializer_list<std::string_view> also_known = {}) {
-    for (const auto& [key, value] : object.items()) {
-      bool is_known = false;
-      for (const std::string_view name : known) is_known = is_known || key == name;
-      for (const std::string_view name : also_known) is_known = is_known || key == name;
-      if (!is_known) problems_.add(child(pointer, key), "unknown field");
+  // A scene request also takes the fields a /v1/perceive answer adds around its scene, so that
+  // the answer can be posted as it is: they are checked for their type and otherwise ignored.
+  void check_top_level(const Json& request, std::initializer_list<std::string_view> extra_fields,
+                       bool objects_sent) {
+    for (const auto& [key, value] : request.items()) {
+      const std::string pointer = child("", key);
+      if (one_of(key, kSceneFields) || one_of(key, extra_fields)) continue;
+      if (key == "objects") {
+        if (!objects_sent) problems().add(pointer, "not allowed in an image request: the objects come from the image");
+      } else if (!objects_sent) {
+        problems().add(pointer, "unknown field");
+      } else if (key == "calibration" || key == "image") {
+        expect_object(value, pointer);
+      } else if (key == "perception_ms") {
+        if (!value.is_number() || value.get<double>() < 0) {
+          problems().add(pointer, "must be a non-negative number (milliseconds)");
+        }
+      } else if (key == "rejected") {
+        if (!value.is_array()) problems().add(pointer, "must be an array");
+      } else {
+        problems().add(pointer, "unknown field");
+      }
     }
-  }
-
-  bool expect_object(const Json& value, const std::string& pointer) {
-    if (value.is_object()) return true;
-    problems_.add(pointer, "must be an object");
-    return false;
-  }
-
-  std::optional<double> number(const Json& value, const std::string& pointer) {
-    if (!value.is_number()) {
-      problems_.add(pointer, "must be a number");
-      return std::nullopt;
-    }
-    const double number = value.get<double>();
-    if (!std::isfinite(number)) {
-      // JSON text cannot carry one (the parser refuses 1e400), but a value built in code can.
-      problems_.add(pointer, "not a finite number");
-      return std::nullopt;
-    }
-    return number;
-  }
-
-  std::optional<double> coordinate(const Json& value, const std::string& pointer) {
-    const std::optional<double> x = number(value, pointer);
-    if (x && std::abs(*x) > limits_.max_abs_coordinate) {
-      const std::string bound = format_number(limits_.max_abs_coordinate);
-      problems_.add(pointer, "must be between -" + bound + " and " + bound + " (metres)");
-      return std::nullopt;
-    }
-    return x;
-  }
-
-  std::optional<Vec2> point(const Json& value, const std::string& pointer) {
-    if (!value.is_array() || value.size() != 2) {
-      problems_.add(pointer, "must be an [x, y] pair");
-      return std::nullopt;
-    }
-    const std::optional<double> x = coordinate(value[0], child(pointer, 0));
-    const std::optional<double> y = coordinate(value[1], child(pointer, 1));
-    if (!x || !y) return std::nullopt;
-    return Vec2{*x, *y};
-  }
-
-  std::optional<double> positive_length(const Json& value, const std::string& pointer) {
-    const std::optional<double> length = number(value, pointer);
-    if (!length) return std::nullopt;
-    if (*length <= 0) {
-      problems_.add(pointer, "must be a positive number (metres)");
-      return std::nullopt;
-    }
-    if (*length > limits_.max_abs_coordinate) {
-      problems_.add(pointer, "must be at most " + format_number(limits_.max_abs_coordinate) + " (metres)");
-      return std::nullopt;
-    }
-    return length;
   }
 
   std::optional<std::vector<ReadObject>> read_objects(const Json& request) {
     const Json* objects = member(request, "objects");
     if (objects == nullptr) {
-      problems_.add("/objects", "required field missing");
+      problems().add("/objects", "required field missing");
       return std::nullopt;
     }
     if (!objects->is_array()) {
-      problems_.add("/objects", "must be an array");
+      problems().add("/objects", "must be an array");
       return std::nullopt;
     }
-    if (objects->size() > limits_.max_objects) {
-      problems_.add("/objects", "too many objects (" + std::to_string(objects->size()) +
-                                    ", limit " + std::to_string(limits_.max_objects) + ")");
+    if (objects->size() > limits().max_objects) {
+      problems().add("/objects", "too many objects (" + std::to_string(objects->size()) +
+                                    ", limit " + std::to_string(limits().max_objects) + ")");
       return std::nullopt;
     }
     std::vector<ReadObject> read;
@@ -188,7 +151,8 @@ class RequestReader {
   std::optional<ReadObject> read_object(const Json& value, std::size_t index) {
     const std::string pointer = child("/objects", index);
     if (!expect_object(value, pointer)) return std::nullopt;
-    reject_unknown(value, pointer, {"id", "polygon", "height"});
+    reject_unknown(value, pointer, {"id", "polygon", "height"}, {"confidence", "height_source", "contour_px"});
+    check_perceived_extras(value, pointer);
     std::optional<std::string> id = read_id(value, pointer);
     if (id && !register_id(*id, pointer, index)) id.reset();
     std::optional<std::vector<Vec2>> points;
@@ -205,20 +169,40 @@ class RequestReader {
     return ReadObject{index, {*std::move(id), *std::move(points), *height}, *std::move(polygon)};
   }
 
+  // What a /v1/perceive answer adds to each object: checked for its type, otherwise ignored.
+  void check_perceived_extras(const Json& object, const std::string& pointer) {
+    if (const Json* confidence = member(object, "confidence")) {
+      if (!confidence->is_number() || confidence->get<double>() < 0 || confidence->get<double>() > 1) {
+        problems().add(child(pointer, "confidence"), "must be a number in [0, 1]");
+      }
+    }
+    if (const Json* source = member(object, "height_source")) {
+      const bool known = source->is_string() && one_of(source->get_ref<const std::string&>(), kHeightSources);
+      if (!known) {
+        problems().add(child(pointer, "height_source"), "must be one of \"depth\", \"parallax\", \"assumed\"");
+      }
+    }
+    if (const Json* contour = member(object, "contour_px")) {
+      const std::string contour_pointer = child(pointer, "contour_px");
+      if (!contour->is_array()) {
+        problems().add(contour_pointer, "must be an array of [u, v] pixel pairs");
+        return;
+      }
+      for (std::size_t k = 0; k < contour->size(); ++k) {
+        numbers((*contour)[k], child(contour_pointer, k), 2, "a [u, v] pair (pixels)",
+                [this](const Json& v, const std::string& p) { return number(v, p); });
+      }
+    }
+  }
+
   // False (and a problem) when an earlier object has the same id.
   bool register_id(const std::string& id, const std::string& pointer, std::size_t index) {
     const auto [first, inserted] = first_with_id_.emplace(id, index);
     if (!inserted) {
-      problems_.add(child(pointer, "id"), "duplicate id \"" + id + "\" (first at " +
+      problems().add(child(pointer, "id"), "duplicate id \"" + id + "\" (first at " +
                                               child("/objects", first->second) + ")");
     }
     return inserted;
-  }
-
-  const Json* required(const Json& object, const std::string& pointer, std::string_view name) {
-    const Json* value = member(object, name);
-    if (value == nullptr) problems_.add(child(pointer, name), "required field missing");
-    return value;
   }
 
   std::optional<std::string> read_id(const Json& object, const std::string& pointer) {
@@ -226,16 +210,16 @@ class RequestReader {
     if (id == nullptr) return std::nullopt;
     const std::string id_pointer = child(pointer, "id");
     if (!id->is_string()) {
-      problems_.add(id_pointer, "must be a string");
+      problems().add(id_pointer, "must be a string");
       return std::nullopt;
     }
     const auto& text = id->get_ref<const std::string&>();
     if (text.empty()) {
-      problems_.add(id_pointer, "must not be empty");
+      problems().add(id_pointer, "must not be empty");
       return std::nullopt;
     }
-    if (text.size() > limits_.max_id_length) {
-      problems_.add(id_pointer, "longer than " + std::to_string(limits_.max_id_length) + " bytes");
+    if (text.size() > limits().max_id_length) {
+      problems().add(id_pointer, "longer than " + std::to_string(limits().max_id_length) + " bytes");
       return std::nullopt;
     }
     return text;
@@ -243,16 +227,16 @@ class RequestReader {
 
   std::optional<std::vector<Vec2>> read_points(const Json& polygon, const std::string& pointer) {
     if (!polygon.is_array()) {
-      problems_.add(pointer, "must be an array");
+      problems().add(pointer, "must be an array");
       return std::nullopt;
     }
     if (polygon.size() < 3) {
-      problems_.add(pointer, "fewer than 3 vertices (" + std::to_string(polygon.size()) + ")");
+      problems().add(pointer, "fewer than 3 vertices (" + std::to_string(polygon.size()) + ")");
       return std::nullopt;
     }
-    if (polygon.size() > limits_.max_vertices) {
-      problems_.add(pointer, "too many vertices (" + std::to_string(polygon.size()) + ", limit " +
-                                 std::to_string(limits_.max_vertices) + ")");
+    if (polygon.size() > limits().max_vertices) {
+      problems().add(pointer, "too many vertices (" + std::to_string(polygon.size()) + ", limit " +
+                                 std::to_string(limits().max_vertices) + ")");
       return std::nullopt;
     }
     std::vector<Vec2> points;
@@ -272,7 +256,7 @@ class RequestReader {
     try {
       return planner::ConvexPolygon::from_points(points);
     } catch (const planner::InvalidPolygon& invalid) {
-      problems_.add(pointer, invalid.what());
+      problems().add(pointer, invalid.what());
       return std::nullopt;
     }
   }
@@ -293,7 +277,7 @@ class RequestReader {
       const std::string field_pointer = child(pointer, "push_opening_fraction");
       const std::optional<double> fraction = number(*field, field_pointer);
       if (fraction && (*fraction <= 0 || *fraction > 1)) {
-        problems_.add(field_pointer, "must be a number in (0, 1]");
+        problems().add(field_pointer, "must be a number in (0, 1]");
       } else if (fraction) {
         gripper.push_opening_fraction = *fraction;
       }
@@ -319,11 +303,11 @@ class RequestReader {
     corner("max", workspace.max);
     if (!valid) return false;
     if (workspace.max.x <= workspace.min.x) {
-      problems_.add("/workspace/max/0", "must be greater than min x (" + format_number(workspace.min.x) + ")");
+      problems().add("/workspace/max/0", "must be greater than min x (" + format_number(workspace.min.x) + ")");
       valid = false;
     }
     if (workspace.max.y <= workspace.min.y) {
-      problems_.add("/workspace/max/1", "must be greater than min y (" + format_number(workspace.min.y) + ")");
+      problems().add("/workspace/max/1", "must be greater than min y (" + format_number(workspace.min.y) + ")");
       valid = false;
     }
     return valid;
@@ -339,7 +323,7 @@ class RequestReader {
   }
 
   std::optional<std::chrono::milliseconds> read_deadline(const Json& value) {
-    const std::int64_t max = limits_.max_deadline_ms;
+    const std::int64_t max = limits().max_deadline_ms;
     // Text gives non-negative integers as unsigned; a value built in code may hold a signed one.
     const bool in_range =
         value.is_number_integer() &&
@@ -347,7 +331,7 @@ class RequestReader {
                                     : value.get<std::int64_t>() <= max) &&
         value.get<std::int64_t>() >= 1;
     if (!in_range) {
-      problems_.add("/deadline_ms", "must be an integer in [1, " + std::to_string(max) + "] (milliseconds)");
+      problems().add("/deadline_ms", "must be an integer in [1, " + std::to_string(max) + "] (milliseconds)");
       return std::nullopt;
     }
     return std::chrono::milliseconds(value.get<std::int64_t>());
@@ -355,7 +339,7 @@ class RequestReader {
 
   void read_policy(const Json& value, planner::Policy& policy) {
     if (!value.is_string()) {
-      problems_.add("/policy", "must be a string");
+      problems().add("/policy", "must be a string");
       return;
     }
     const std::optional<planner::Policy> read =
@@ -363,7 +347,7 @@ class RequestReader {
     if (read) {
       policy = *read;
     } else {
-      problems_.add("/policy", "must be one of \"sog\", \"mog\", \"push-mog\"");
+      problems().add("/policy", "must be one of \"sog\", \"mog\", \"push-mog\"");
     }
   }
 
@@ -380,10 +364,10 @@ class RequestReader {
         if (field.is_boolean()) {
           predicted_scenes = field.get<bool>();
         } else {
-          problems_.add(field_pointer, "must be a boolean");
+          problems().add(field_pointer, "must be a boolean");
         }
       } else if (!read_table_option(key, field, field_pointer, options)) {
-        problems_.add(field_pointer, "unknown field");
+        problems().add(field_pointer, "unknown field");
       }
     }
   }
@@ -393,13 +377,13 @@ class RequestReader {
     if (value.is_number_unsigned()) {
       seed = value.get<std::uint64_t>();
     } else {
-      problems_.add(pointer, "must be a non-negative integer");
+      problems().add(pointer, "must be a non-negative integer");
     }
   }
 
   void read_linkage(const Json& value, const std::string& pointer, planner::Linkage& linkage) {
     if (!value.is_string()) {
-      problems_.add(pointer, "must be a string");
+      problems().add(pointer, "must be a string");
       return;
     }
     const std::optional<planner::Linkage> read =
@@ -407,7 +391,7 @@ class RequestReader {
     if (read) {
       linkage = *read;
     } else {
-      problems_.add(pointer, "must be one of \"complete\", \"single\"");
+      problems().add(pointer, "must be one of \"complete\", \"single\"");
     }
   }
 
@@ -426,7 +410,7 @@ class RequestReader {
       if (key != option.name) continue;
       const std::string expected = "must be a number in " + range_text(option);
       if (!value.is_number()) {
-        problems_.add(pointer, expected);
+        problems().add(pointer, expected);
         return true;
       }
       const std::optional<double> read = number(value, pointer);
@@ -436,7 +420,7 @@ class RequestReader {
       if (above_min && below_max) {
         option.field(options) = *read;
       } else {
-        problems_.add(pointer, expected);
+        problems().add(pointer, expected);
       }
       return true;
     }
@@ -450,7 +434,7 @@ class RequestReader {
       if (in_range) {
         option.field(options) = static_cast<int>(value.get<std::int64_t>());
       } else {
-        problems_.add(pointer, "must be an integer in [" + std::to_string(option.min) + ", " +
+        problems().add(pointer, "must be an integer in [" + std::to_string(option.min) + ", " +
                                    std::to_string(option.max) + "]");
       }
       return true;
@@ -476,12 +460,12 @@ class RequestReader {
     const bool is_path = !path.empty() && path.find_first_not_of("abcdefghijklmnopqrstuvwxyz_.") ==
                                               std::string::npos;
     if (!is_path) {
-      problems_.add("", text);
+      problems().add("", text);
       return;
     }
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
-    problems_.add(pointer, text.substr(colon + 2));
+    problems().add(pointer, text.substr(colon + 2));
   }
 
   // Overlaps are checked by the planner once every object is valid on its own: its messages
@@ -491,8 +475,8 @@ class RequestReader {
     bool all_inside = true;
     for (const ReadObject& object : objects) {
       if (!planner::inside_box(object.polygon, workspace.min, workspace.max)) {
-        problems_.add(child(child("/objects", object.index), "polygon"),
-                      outside_message(workspace, workspace_given));
+        problems().add(child(child("/objects", object.index), "polygon"),
+                      detail::outside_workspace(workspace, workspace_given));
         all_inside = false;
       }
     }
@@ -501,26 +485,13 @@ class RequestReader {
     specs.reserve(objects.size());
     for (const ReadObject& object : objects) specs.push_back(object.spec);
     try {
-      return planner::build_scene(specs, workspace, bin, limits_.max_problems);
+      return planner::build_scene(specs, workspace, bin, limits().max_problems);
     } catch (const planner::InvalidScene& invalid) {
       for (const planner::SceneDefect& defect : invalid.defects()) {
-        problems_.add(defect_pointer(defect), defect.message);
+        problems().add(defect_pointer(defect), defect.message);
       }
     }
     return {};
-  }
-
-  static std::string outside_message(const planner::Workspace& workspace, bool workspace_given) {
-    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string + ... here.
-    const auto append_point = [](std::string& text, Vec2 p) {
-      text.append("[").append(format_number(p.x)).append(", ").append(format_number(p.y)).append("]");
-    };
-    std::string text = "outside the workspace ";
-    append_point(text, workspace.min);
-    text += "..";
-    append_point(text, workspace.max);
-    if (!workspace_given) text += " (the default; send \"workspace\" to change it)";
-    return text;
   }
 
   static std::string defect_pointer(const planner::SceneDefect& defect) {
@@ -529,8 +500,6 @@ class RequestReader {
     return defect.field.empty() ? object : object + "/" + defect.field;
   }
 
-  const Limits& limits_;
-  Problems& problems_;
   std::unordered_map<std::string, std::size_t> first_with_id_;
 };
 
@@ -539,8 +508,25 @@ class RequestReader {
 namespace detail {
 
 SceneRequest read_scene_request(const Json& request, const Limits& limits, Problems& problems,
-                                std::initializer_list<std::string_view> extra_fields) {
-  return RequestReader(limits, problems).read(request, extra_fields);
+                                std::initializer_list<std::string_view> extra_fields, ObjectSource source) {
+  return RequestReader(limits, problems).read(request, extra_fields, source);
+}
+
+std::string predicted_scenes_limit(const Limits& limits) {
+  return "only for scenes of at most " + std::to_string(limits.max_objects_with_predicted_scenes) + " objects";
+}
+
+std::string outside_workspace(const planner::Workspace& workspace, bool workspace_given) {
+  // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "[" + std::string + ... here.
+  const auto append_point = [](std::string& text, Vec2 p) {
+    text.append("[").append(format_number(p.x)).append(", ").append(format_number(p.y)).append("]");
+  };
+  std::string text = "outside the workspace ";
+  append_point(text, workspace.min);
+  text += "..";
+  append_point(text, workspace.max);
+  if (!workspace_given) text += " (the default; send \"workspace\" to change it)";
+  return text;
 }
 
 }  // namespace detail

@@ -41,10 +41,12 @@ std::optional<std::uint64_t> unread_body_length(const httplib::Request& req) {
 
 httplib::Server::HandlerResponse begin_exchange(Service& service, const httplib::Request& req,
                                                 httplib::Response& res) {
-  // Every answer is whole: RFC 9110 has a server ignore Range on POST, and a part of a problem
-  // body means nothing, but cpp-httplib would cut every answer to the requested range. The
-  // request is its own non-const object, handed to this hook as const.
-  const_cast<httplib::Request&>(req).ranges.clear();
+  // The request is its own non-const object, handed to this hook as const. Every answer is
+  // whole: RFC 9110 has a server ignore Range on POST, and a part of a problem body means
+  // nothing, but cpp-httplib would cut every answer to the requested range.
+  auto& request = const_cast<httplib::Request&>(req);
+  request.ranges.clear();
+  normalise_content_type(request);
   Exchange& exchange = current_exchange();
   exchange.received = Clock::now();
   exchange.open = true;

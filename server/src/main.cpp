@@ -54,6 +54,20 @@ int main(int argc, char** argv) {
       ->envname("PUSHMOG_MAX_BODY_BYTES")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30))
       ->capture_default_str();
+  app.add_option("--max-image-bytes", config.max_image_bytes,
+                 "Largest image body or multipart body (bytes); larger is 413")
+      ->envname("PUSHMOG_MAX_IMAGE_BYTES")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 31))
+      ->capture_default_str();
+  app.add_option("--max-image-side", config.image_limits.max_side, "Widest or tallest image (pixels) decoded")
+      ->envname("PUSHMOG_MAX_IMAGE_SIDE")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
+  app.add_option("--max-image-pixels", config.image_limits.max_pixels,
+                 "Most pixels (width x height) in an image decoded")
+      ->envname("PUSHMOG_MAX_IMAGE_PIXELS")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30))
+      ->capture_default_str();
   app.add_option("--max-objects", max_objects, "Most objects in one scene")
       ->envname("PUSHMOG_MAX_OBJECTS")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1'000'000}))

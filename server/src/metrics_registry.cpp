@@ -49,10 +49,18 @@ void MetricsRegistry::count_request(std::string_view route, std::string_view met
 }
 
 void MetricsRegistry::observe_duration(std::string_view route, double seconds) {
+  observe(durations_, route, seconds);
+}
+
+void MetricsRegistry::observe_perception(std::string_view route, double seconds) {
+  observe(perception_, route, seconds);
+}
+
+void MetricsRegistry::observe(Histograms& histograms, std::string_view route, double seconds) {
   const std::lock_guard lock(mutex_);
-  auto found = durations_.find(route);
-  if (found == durations_.end()) {
-    found = durations_.emplace(std::string(route), Histogram{std::vector<std::uint64_t>(buckets_.size() + 1, 0)})
+  auto found = histograms.find(route);
+  if (found == histograms.end()) {
+    found = histograms.emplace(std::string(route), Histogram{std::vector<std::uint64_t>(buckets_.size() + 1, 0)})
                 .first;
   }
   Histogram& histogram = found->second;
@@ -82,20 +90,10 @@ std::string MetricsRegistry::render() const {
     text += "pushmog_http_requests_total{route=\"" + label_value(route) + "\",method=\"" + label_value(method) +
             "\",status=\"" + std::to_string(status) + "\"} " + std::to_string(count) + "\n";
   }
-  text += "# HELP pushmog_http_request_duration_seconds Time from a request's headers to its answer.\n";
-  text += "# TYPE pushmog_http_request_duration_seconds histogram\n";
-  for (const auto& [route, histogram] : durations_) {
-    const std::string labels = "route=\"" + label_value(route) + "\"";
-    std::uint64_t cumulative = 0;
-    for (std::size_t k = 0; k <= buckets_.size(); ++k) {
-      cumulative += histogram.counts[k];
-      const std::string le = k < buckets_.size() ? number(buckets_[k]) : "+Inf";
-      text += "pushmog_http_request_duration_seconds_bucket{" + labels + ",le=\"" + le + "\"} " +
-              std::to_string(cumulative) + "\n";
-    }
-    text += "pushmog_http_request_duration_seconds_sum{" + labels + "} " + number(histogram.sum) + "\n";
-    text += "pushmog_http_request_duration_seconds_count{" + labels + "} " + std::to_string(histogram.count) + "\n";
-  }
+  render_histograms(text, "pushmog_http_request_duration_seconds", "Time from a request's headers to its answer.",
+                    durations_);
+  render_histograms(text, "pushmog_perception_duration_seconds",
+                    "Time an image request's image took to decode and perceive.", perception_);
   text += "# HELP pushmog_http_requests_in_flight HTTP requests being handled now.\n";
   text += "# TYPE pushmog_http_requests_in_flight gauge\n";
   text += "pushmog_http_requests_in_flight " + std::to_string(in_flight_) + "\n";
@@ -103,6 +101,24 @@ std::string MetricsRegistry::render() const {
   text += "# TYPE pushmog_build_info gauge\n";
   text += "pushmog_build_info{version=\"" + label_value(version_) + "\"} 1\n";
   return text;
+}
+
+void MetricsRegistry::render_histograms(std::string& text, std::string_view name, std::string_view help,
+                                        const Histograms& histograms) const {
+  const std::string family(name);
+  text += "# HELP " + family + " " + std::string(help) + "\n";
+  text += "# TYPE " + family + " histogram\n";
+  for (const auto& [route, histogram] : histograms) {
+    const std::string labels = "route=\"" + label_value(route) + "\"";
+    std::uint64_t cumulative = 0;
+    for (std::size_t k = 0; k <= buckets_.size(); ++k) {
+      cumulative += histogram.counts[k];
+      const std::string le = k < buckets_.size() ? number(buckets_[k]) : "+Inf";
+      text += family + "_bucket{" + labels + ",le=\"" + le + "\"} " + std::to_string(cumulative) + "\n";
+    }
+    text += family + "_sum{" + labels + "} " + number(histogram.sum) + "\n";
+    text += family + "_count{" + labels + "} " + std::to_string(histogram.count) + "\n";
+  }
 }
 
 }  // namespace pushmog::server

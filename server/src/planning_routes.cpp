@@ -28,10 +28,6 @@ nlohmann::json parse_object(std::string_view body, const api::Limits& limits) {
   return json;
 }
 
-std::string text(const nlohmann::ordered_json& answer) {
-  return answer.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
-}
-
 // Runs `plan` and returns what it returned with the milliseconds it took.
 template <typename Planning>
 auto timed(Planning&& plan) {
@@ -56,59 +52,64 @@ planner::Plan push_plan(const api::SceneRequest& request, const Deadline& deadli
   return planner::make_plan(request.scene, options, deadline.interrupt());
 }
 
-// Every planning route: read the request, check the deadline, plan under it and check again,
-// then write the answer with the time planning took.
+// Every planning route: check the deadline, plan under it and check again, then write the
+// answer with the time planning took.
 template <typename Request, typename Planning, typename Writing>
-std::string answer(const Request& request, const std::optional<std::chrono::milliseconds>& limit, Received received,
-                   Planning&& plan, Writing&& write) {
-  const Deadline deadline(limit, received);
+nlohmann::ordered_json answer(const Request& request, const Deadline& deadline, Planning&& plan, Writing&& write) {
   deadline.check();
   const auto [result, ms] = timed([&] { return plan(request, deadline); });
   deadline.check();
-  return text(write(request, result, ms));
+  return write(request, result, ms);
 }
 
 }  // namespace
 
-std::string answer_plan(std::string_view body, const api::Limits& limits, Received received) {
-  const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
+std::string answer_text(const nlohmann::ordered_json& answer) {
+  return answer.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+nlohmann::ordered_json plan_answer(const api::SceneRequest& request, const Deadline& deadline) {
   return answer(
-      request, request.deadline, received,
+      request, deadline,
       [](const api::SceneRequest& r, const Deadline& d) { return planner::make_plan(r.scene, r.options, d.interrupt()); },
       [](const api::SceneRequest& r, const planner::Plan& plan, double ms) {
         return api::plan_to_json(r.scene, plan, {ms, r.predicted_scenes});
       });
 }
 
+std::string answer_plan(std::string_view body, const api::Limits& limits, Received received) {
+  const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
+  return answer_text(plan_answer(request, Deadline(request.deadline, received)));
+}
+
 std::string answer_clusters(std::string_view body, const api::Limits& limits, Received received) {
   const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
-  return answer(
-      request, request.deadline, received,
+  return answer_text(answer(
+      request, Deadline(request.deadline, received),
       [](const api::SceneRequest& r, const Deadline&) { return planner::plan_clusters(r.scene, r.options); },
       [](const api::SceneRequest& r, const std::vector<planner::Cluster>& clusters, double ms) {
         return api::clusters_to_json(r.scene, r.options.policy, clusters, ms);
-      });
+      }));
 }
 
 std::string answer_pushes(std::string_view body, const api::Limits& limits, Received received) {
   const api::SceneRequest request = api::parse_scene_request(parse_object(body, limits), limits);
-  return answer(
-      request, request.deadline, received, push_plan,
-      [](const api::SceneRequest& r, const planner::Plan& plan, double ms) {
-        return api::pushes_to_json(r.scene, r.options.policy, plan, ms);
-      });
+  return answer_text(answer(request, Deadline(request.deadline, received), push_plan,
+                            [](const api::SceneRequest& r, const planner::Plan& plan, double ms) {
+                              return api::pushes_to_json(r.scene, r.options.policy, plan, ms);
+                            }));
 }
 
 std::string answer_grasps(std::string_view body, const api::Limits& limits, Received received) {
   const api::GraspsRequest request = api::parse_grasps_request(parse_object(body, limits), limits);
-  return answer(
-      request, request.scene.deadline, received,
+  return answer_text(answer(
+      request, Deadline(request.scene.deadline, received),
       [](const api::GraspsRequest& r, const Deadline& d) {
         return planner::plan_grasps(r.scene.scene, r.clusters, r.scene.options, d.interrupt());
       },
       [](const api::GraspsRequest& r, const planner::Plan& plan, double ms) {
         return api::plan_to_json(r.scene.scene, plan, {ms, r.scene.predicted_scenes});
-      });
+      }));
 }
 
 }  // namespace pushmog::server

@@ -7,7 +7,11 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
+#include "deadline.hpp"
 #include "pushmog/api/limits.hpp"
+#include "pushmog/api/scene_request.hpp"
 
 namespace pushmog::server {
 
@@ -17,5 +21,12 @@ std::string answer_plan(std::string_view body, const api::Limits& limits, Receiv
 std::string answer_clusters(std::string_view body, const api::Limits& limits, Received received);
 std::string answer_pushes(std::string_view body, const api::Limits& limits, Received received);
 std::string answer_grasps(std::string_view body, const api::Limits& limits, Received received);
+
+// The plan answer of a scene already read, planned under `deadline` (checked before and after):
+// what answer_plan writes, and what an image request's plan is made of.
+nlohmann::ordered_json plan_answer(const api::SceneRequest& request, const Deadline& deadline);
+
+// An answer as the body's text: bytes that are not UTF-8 (from a client's ids) are replaced.
+std::string answer_text(const nlohmann::ordered_json& answer);
 
 }  // namespace pushmog::server

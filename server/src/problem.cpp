@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pushmog/planner/geometry.hpp"
+#include "pushmog/planner/perception.hpp"
 #include "pushmog/planner/policy.hpp"
 #include "pushmog/planner/scene.hpp"
 
@@ -21,6 +22,7 @@ struct KindText {
 KindText text_of(ProblemKind kind) {
   switch (kind) {
     case ProblemKind::malformed_json: return {400, "malformed-json", "Malformed JSON"};
+    case ProblemKind::invalid_image: return {400, "invalid-image", "Invalid image"};
     case ProblemKind::bad_request: return {400, "bad-request", "Bad request"};
     case ProblemKind::not_found: return {404, "not-found", "Not found"};
     case ProblemKind::method_not_allowed: return {405, "method-not-allowed", "Method not allowed"};
@@ -92,6 +94,12 @@ Problem problem_from_exception(std::exception_ptr error) {
     return invalid_request(invalid.errors(), invalid.omitted());
   } catch (const api::RequestError& malformed) {  // malformed, too deep, not an object
     return make_problem(ProblemKind::malformed_json, malformed.what(), {{"", malformed.what()}});
+  } catch (const ImageUnreadable& unreadable) {
+    const std::string what = unreadable.part() == "depth" ? "the depth image" : "the image";
+    return make_problem(ProblemKind::invalid_image, what + " cannot be decoded",
+                        {{"/" + unreadable.part(), unreadable.what()}});
+  } catch (const perception::PerceptionError& unusable) {
+    return invalid_request({{"/" + unusable.part(), unusable.what()}}, 0);
   } catch (const planner::PlanningInterrupted&) {  // the only interrupt the server sets is the deadline
     return make_problem(ProblemKind::deadline_exceeded, std::string(kDeadlineDetail));
   } catch (const DeadlineExceeded&) {

@@ -16,8 +16,9 @@ struct RouteSpec {
 inline constexpr std::string_view kPost = "POST";
 inline constexpr std::string_view kGet = "GET, HEAD";
 
-inline constexpr std::array<RouteSpec, 9> kRoutes{{
+inline constexpr std::array<RouteSpec, 10> kRoutes{{
     {"/v1/plan", kPost},
+    {"/v1/perceive", kPost},
     {"/v1/clusters", kPost},
     {"/v1/pushes", kPost},
     {"/v1/grasps", kPost},

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "perception_routes.hpp"
 #include "planning_routes.hpp"
 #include "pushmog/api/openapi.hpp"
 #include "request_body.hpp"
@@ -46,21 +47,41 @@ void answer_body_refusal(Service& service, const httplib::Request& req, httplib:
   answer_problem(service, req, res, problem);
 }
 
-httplib::Server::HandlerWithContentReader planning(Service& service, PlanningRoute route) {
-  return [&service, route](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
+BodyLimits body_limits(const ServerConfig& config) { return {config.max_body_bytes, config.max_image_bytes}; }
+
+// A route with a body: read it under the limits, then answer what `respond` makes of it.
+template <typename Respond>
+httplib::Server::HandlerWithContentReader with_body(Service& service, BodyKinds kinds, Respond respond) {
+  return [&service, kinds, respond](const httplib::Request& req, httplib::Response& res,
+                                    const httplib::ContentReader& reader) {
     run_guarded(service, req, res, [&] {
       // A request already being handled when shutdown begins is in flight: it is answered.
       const bool after_shutdown = service.stopping;
-      std::string body;
-      if (std::optional<Problem> refusal = read_json_body(req, res, reader, service.config.max_body_bytes, body)) {
+      RequestBody body;
+      if (std::optional<Problem> refusal = read_body(req, res, reader, kinds, body_limits(service.config), body)) {
         answer_body_refusal(service, req, res, *refusal);
       } else if (after_shutdown) {
         answer_problem(service, req, res, make_problem(ProblemKind::unavailable, "the server is shutting down"));
       } else {
-        res.set_content(route(body, service.config.limits, current_exchange().received), std::string(kJson));
+        res.set_content(respond(body), std::string(kJson));
       }
     });
   };
+}
+
+httplib::Server::HandlerWithContentReader planning(Service& service, PlanningRoute route) {
+  return with_body(service, BodyKinds::json, [&service, route](const RequestBody& body) {
+    return route(body.json, service.config.limits, current_exchange().received);
+  });
+}
+
+// An image route's answer, its perception time recorded under the route's path.
+std::string image_answer(Service& service, std::string_view route, const RequestBody& body,
+                         ImageAnswer (*answer)(const ImageParts&, const ImageLimitsConfig&, Received)) {
+  const ImageLimitsConfig limits{service.config.limits, service.config.image_limits};
+  const ImageAnswer image = answer(body.image, limits, current_exchange().received);
+  service.metrics.observe_perception(route, image.perception_seconds);
+  return image.body;
 }
 
 // Any other path or method with a body: cpp-httplib would read the body without a limit before
@@ -68,7 +89,9 @@ httplib::Server::HandlerWithContentReader planning(Service& service, PlanningRou
 httplib::Server::HandlerWithContentReader unrouted(Service& service) {
   return [&service](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
     run_guarded(service, req, res, [&] {
-      if (const std::optional<Problem> too_large = drop_body(req, res, reader, service.config.max_body_bytes)) {
+      const std::size_t drain_bytes = body_limits(service.config).drain_bytes();
+      if (const std::optional<Problem> too_large =
+              drop_body(req, res, reader, service.config.max_body_bytes, drain_bytes)) {
         answer_body_refusal(service, req, res, *too_large);
       } else {
         answer_problem(service, req, res, unrouted_problem(req, res));
@@ -80,7 +103,14 @@ httplib::Server::HandlerWithContentReader unrouted(Service& service) {
 }  // namespace
 
 void add_routes(httplib::Server& http, Service& service) {
-  http.Post("/v1/plan", planning(service, answer_plan));
+  // A JSON scene, or an image to perceive first: told apart by Content-Type.
+  http.Post("/v1/plan", with_body(service, BodyKinds::json_or_images, [&service](const RequestBody& body) {
+              if (body.is_image) return image_answer(service, "/v1/plan", body, answer_plan_image);
+              return answer_plan(body.json, service.config.limits, current_exchange().received);
+            }));
+  http.Post("/v1/perceive", with_body(service, BodyKinds::images, [&service](const RequestBody& body) {
+              return image_answer(service, "/v1/perceive", body, answer_perceive);
+            }));
   http.Post("/v1/clusters", planning(service, answer_clusters));
   http.Post("/v1/pushes", planning(service, answer_pushes));
   http.Post("/v1/grasps", planning(service, answer_grasps));

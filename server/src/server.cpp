@@ -1,5 +1,6 @@
 #include "pushmog/server/server.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <string>
@@ -27,7 +28,9 @@ Server::Server(ServerConfig config, std::ostream& log) : impl_(std::make_unique<
   // Compile-time CPPHTTPLIB_* settings are baked into Debian's compiled library: the pool and
   // the limits are set at run time.
   http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  http.set_payload_max_length(c.max_body_bytes);
+  // The routes count every body against their own limit; this one only refuses a declared
+  // Content-Length that no route would take.
+  http.set_payload_max_length(std::max(c.max_body_bytes, c.max_image_bytes));
   http.set_tcp_nodelay(true);  // without it a small answer waits 40 ms for the client's delayed ACK
   http.set_keep_alive_timeout(c.keep_alive_timeout.count());
   add_hooks(http, impl_->service);

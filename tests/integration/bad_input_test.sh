@@ -13,7 +13,8 @@
 #                                   suffix, or about:blank)
 #   # instance: *                   the problem instance when not the path ("*": any)
 #   # request-id: not-echoed        refused before the headers are read: the id is generated
-#   # generate: NAME                the body comes from gen_case.sh NAME (huge or regular bodies)
+#   # generate: NAME                the body comes from gen_case.sh NAME (huge, regular or binary bodies:
+#                                   images, multipart/form-data)
 #   # schema: semantic              (contract test) the OpenAPI schema cannot tell this request is bad
 # Every error answer must be application/problem+json with the status, a type for the status,
 # the path as instance, the echoed request id and no internals. After the corpus the server

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Every route's happy path against the real server, asserting the answers' content: the plan,
 # clusters, pushes and grasps of the hand-worked example (clusters {a, b} and {c}, one fork push
-# of b, a grasp of both), health, version, metrics, the OpenAPI document, request ids, the access
-# log and a clean exit on SIGTERM.
+# of b, a grasp of both), the same example perceived from its image (PNG, JPEG, multipart with
+# depth) and planned from it, health, version, metrics, the OpenAPI document, request ids, the
+# access log and a clean exit on SIGTERM.
 # Usage: routes_test.sh SERVER_BINARY PUSHMOG_CLI DATA_DIR
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/lib.sh"
 server=$1
-# $2 (the pushmog CLI) is unused here: every integration script takes the same arguments.
+pushmog=$2  # renders the example as JPEG
 data=$3
 scene=$data/scene-small.json
 
@@ -109,6 +110,57 @@ check_eq "grasps of c status" 200 "$(post_json /v1/grasps "$WORK/grasps-c.json")
 check "grasps of c" jq -e '(.steps | length) == 1 and .steps[0].objects == ["c"] and .steps[0].expected_count == 1
   and .metrics.trips == 1 and [.clusters[].objects] == [["c"]]' "$LAST_BODY"
 
+# ---- POST /v1/perceive: the example as the simulated camera sees it (tests/data/scene-small.png,
+# the default markers around the default workspace)
+image=$data/scene-small.png
+check_eq "perceive status" 200 "$(request POST /v1/perceive -H 'Content-Type: image/png' --data-binary "@$image")"
+check_eq "perceive content type" application/json "$(media_type)"
+cp "$LAST_BODY" "$WORK/perceived.json"
+perceived=$WORK/perceived.json
+# Each object of the example has a perceived one whose bounding box is within 3 mm of its own.
+matches_example='def box: [(map(.[0]) | min), (map(.[1]) | min), (map(.[0]) | max), (map(.[1]) | max)];
+  ($truth[0].objects | map(.polygon | box)) as $want | (.objects | map(.polygon | box)) as $got
+  | ($got | length) == 3
+  and all($want[]; . as $w | any($got[]; [., $w] | transpose | all(.[0] - .[1] | fabs < 0.003)))'
+check "perceive finds a, b and c" jq -e --slurpfile truth "$scene" "$matches_example" "$perceived"
+check "perceived objects" jq -e 'all(.objects[]; (.id | test("^p[0-9]+$")) and .height > 0
+  and (.confidence > 0.5 and .confidence <= 1) and (.height_source | IN("parallax", "assumed"))
+  and (.contour_px | length >= 3))' "$perceived"
+check "perceive calibration" jq -e '.calibration | .source == "markers" and .marker_ids == [0, 1, 2, 3]
+  and .reprojection_error_px < 1 and (.image_to_table | length) == 3 and .intrinsics_given == false
+  and (.camera_centre[2] > 0.5)' "$perceived"
+check "perceive image, time, scene fields" jq -e '.image == {"width": 1280, "height": 720}
+  and (.perception_ms | type == "number" and . > 0) and .rejected == []
+  and .workspace == {"min": [0, 0], "max": [0.6, 0.4]} and .policy == "push-mog" and (has("deadline_ms") | not)' \
+  "$perceived"
+"$pushmog" scene render "$scene" --jpeg -o "$WORK/scene.jpg" 2> /dev/null
+check_eq "perceive a JPEG status" 200 \
+  "$(request POST /v1/perceive -H 'Content-Type: image/jpeg' --data-binary "@$WORK/scene.jpg")"
+check "perceive a JPEG finds a, b and c" jq -e --slurpfile truth "$scene" "$matches_example" "$LAST_BODY"
+# multipart/form-data as curl -F sends it; the JSON part with and without its Content-Type.
+check_eq "perceive multipart status" 200 \
+  "$(request POST /v1/perceive -F "image=@$image" -F 'request={"policy": "mog"};type=application/json')"
+check "perceive multipart echoes the JSON part" jq -e '.policy == "mog" and (.objects | length) == 3' "$LAST_BODY"
+check_eq "perceive multipart, untyped JSON part" 200 \
+  "$(request POST /v1/perceive -F "image=@$image" -F 'request={"workspace": {"min": [0, 0], "max": [0.6, 0.4]}}')"
+check_eq "perceive with depth status" 200 "$(request POST /v1/perceive -F "image=@$data/table-20.png" \
+  -F "depth=@$data/table-20-depth.png")"
+check "perceive with depth: heights from depth" jq -e '(.objects | length) >= 15
+  and all(.objects[]; .height_source == "depth")' "$LAST_BODY"
+
+# ---- POST /v1/plan with an image: the plan of the perceived scene, and the scene itself
+check_eq "plan an image status" 200 "$(request POST /v1/plan -F "image=@$image")"
+cp "$LAST_BODY" "$WORK/image-plan.json"
+check "plan an image: the example's plan" jq -e '.policy == "push-mog" and [.steps[].kind] == ["push", "grasp", "grasp"]
+  and [.clusters[].objects | length] == [2, 1] and .metrics.trips == 2 and .metrics.infeasible_grasps == 0' \
+  "$WORK/image-plan.json"
+check "plan an image carries the perceived scene" cmp -s <(jq -S 'del(.perception_ms)' "$perceived") \
+  <(jq -S '.perceived_scene | del(.perception_ms)' "$WORK/image-plan.json")
+# The /v1/perceive answer posted as it is: the same plan.
+check_eq "perceive answer re-posted status" 200 "$(post_json /v1/plan "$perceived")"
+check "perceive answer re-posted: the image's plan" cmp -s <(without_timing "$LAST_BODY") \
+  <(without_timing <(jq 'del(.perceived_scene)' "$WORK/image-plan.json"))
+
 # ---- GET /v1/version and the OpenAPI document
 check_eq "version status" 200 "$(request GET /v1/version)"
 check_eq "version content type" application/json "$(media_type)"
@@ -128,7 +180,8 @@ else
   fail "openapi equals api/openapi.yaml" "/usr/bin/python3 cannot import yaml (install python3-yaml)"
 fi
 check "openapi documents every route" jq -e '.paths | keys | sort ==
-  ["/livez", "/metrics", "/readyz", "/v1/clusters", "/v1/grasps", "/v1/openapi.json", "/v1/plan", "/v1/pushes", "/v1/version"]' \
+  ["/livez", "/metrics", "/readyz", "/v1/clusters", "/v1/grasps", "/v1/openapi.json", "/v1/perceive", "/v1/plan",
+   "/v1/pushes", "/v1/version"]' \
   "$LAST_BODY"
 
 # ---- request ids: echoed when valid, generated when absent or invalid, written in the log
@@ -156,6 +209,8 @@ check "metrics histogram sum and count" grep -Eq '^[a-z_]+_(sum|count)(\{.*\})? 
 check "metrics in-flight gauge" grep -Eq '^[a-z_]*in_flight[a-z_]*(\{.*\})? [0-9]' "$LAST_BODY"
 check "metrics build info" grep -Eq '^[a-z_]*build_info\{.*version="[0-9]' "$LAST_BODY"
 check "metrics TYPE lines" grep -Eq '^# TYPE [a-z_]+ (counter|gauge|histogram)' "$LAST_BODY"
+check "metrics perception time" grep -Eq '^pushmog_perception_duration_seconds_count\{route="/v1/perceive"\} [1-9]' \
+  "$LAST_BODY"
 
 # ---- the access log: one line per request with its id
 check "access log names the request id" grep -q 'itest-plan-1' "$SERVER_LOG"

@@ -1,8 +1,14 @@
 // The service in-process: a real listener on a free loopback port, real HTTP clients.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <fstream>
 #include <optional>
@@ -16,6 +22,7 @@
 #include "pushmog/api/plan_json.hpp"
 #include "pushmog/api/scene_json.hpp"
 #include "pushmog/api/scene_request.hpp"
+#include "pushmog/planner/perception.hpp"
 #include "pushmog/planner/policy.hpp"
 #include "pushmog/planner/scene.hpp"
 #include "pushmog/planner/scene_generator.hpp"
@@ -34,7 +41,7 @@ constexpr std::string_view kJsonType = "application/json";
 constexpr std::string_view kProblemType = "application/problem+json";
 
 std::string read_file(const std::string& path) {
-  std::ifstream file(path);
+  std::ifstream file(path, std::ios::binary);
   std::stringstream text;
   text << file.rdbuf();
   return text.str();
@@ -71,6 +78,7 @@ class RunningServer {
     return client;
   }
   Server& server() { return server_; }
+  int port() const { return port_; }
 
   void stop() {
     server_.stop();
@@ -408,6 +416,57 @@ TEST(Errors, BodyOverTheLimitIs413HoweverItIsSent) {
   EXPECT_EQ(small->status, 200);
 }
 
+// Writes each of `requests` on one new connection, the next once the server has answered and
+// gone quiet for a moment; returns everything the server wrote.
+std::string raw_exchange(int port, const std::vector<std::string>& requests) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string answer;
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) {
+    for (const std::string& request : requests) {
+      if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(request.size())) break;
+      pollfd readable{fd, POLLIN, 0};
+      char buffer[4096];
+      for (int wait_ms = 2000; ::poll(&readable, 1, wait_ms) > 0; wait_ms = 200) {
+        const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+        if (n <= 0) break;
+        answer.append(buffer, static_cast<std::size_t>(n));
+      }
+    }
+  }
+  ::close(fd);
+  return answer;
+}
+
+TEST(Errors, AnOversizedBodyIsReadToItsEndSoTheConnectionGoesOn) {
+  // Under cpp-httplib's own limit (the image limit) but over the JSON one: left unread, the rest
+  // of the body would be read as the connection's next request.
+  ServerConfig config = test_config();
+  config.max_body_bytes = 1000;
+  RunningServer running(config);
+  const std::string body = "{\"objects\": []" + std::string(5000, ' ') + "}";
+  std::string chunked;
+  for (std::size_t at = 0; at < body.size(); at += 700) {
+    const std::string chunk = body.substr(at, 700);
+    std::ostringstream size;
+    size << std::hex << chunk.size();
+    chunked += size.str() + "\r\n" + chunk + "\r\n";
+  }
+  chunked += "0\r\n\r\n";
+  const std::string head = "POST /v1/plan HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n";
+  for (const std::string& request : {head + "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body,
+                                     head + "Transfer-Encoding: chunked\r\n\r\n" + chunked}) {
+    const std::string answers = raw_exchange(running.port(), {request, "GET /readyz HTTP/1.1\r\nHost: t\r\n\r\n"});
+    const std::size_t refused = answers.find("HTTP/1.1 413");
+    ASSERT_NE(refused, std::string::npos) << answers;
+    EXPECT_NE(answers.find("HTTP/1.1 200", refused), std::string::npos) << answers;
+    EXPECT_EQ(answers.find("HTTP/1.1 400"), std::string::npos) << answers;
+  }
+}
+
 TEST(Errors, BodyOnAGetClosesTheConnectionAndIsLimitedToo) {
   ServerConfig config = test_config();
   config.max_body_bytes = 1000;
@@ -477,6 +536,219 @@ TEST(Errors, ABadRequestDoesNotSpoilTheConnectionOrTheServer) {
   const auto ready = client.Get("/readyz");
   ASSERT_TRUE(ready);
   EXPECT_EQ(ready->status, 200);
+}
+
+// ---------------------------------------------------------------------------------------
+// Image routes: tests/data/scene-small.png is the example scene as the simulated camera sees it
+// (default markers around the default workspace), table-20 a 20-object table with depth.
+
+const std::string kScenePng = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/scene-small.png");
+const std::string kTablePng = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/table-20.png");
+const std::string kTableDepth = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/table-20-depth.png");
+
+std::string as_text(const std::vector<std::uint8_t>& bytes) { return {bytes.begin(), bytes.end()}; }
+
+// A uniform grey image: decodable, but nothing on it to calibrate by.
+std::string grey_png(int width, int height) {
+  perception::ColourImage image{width, height, {}};
+  image.bgr.assign(static_cast<std::size_t>(width * height * 3), 128);
+  return as_text(perception::encode_png(image));
+}
+
+std::string depth_png(int width, int height) {
+  perception::DepthImage image{width, height, {}};
+  image.depth.assign(static_cast<std::size_t>(width * height), 900);
+  return as_text(perception::encode_png(image));
+}
+
+httplib::MultipartFormData part(const std::string& name, const std::string& content, const std::string& type) {
+  return {name, content, name + (type == "application/json" ? ".json" : ".png"), type};
+}
+
+httplib::Result post_parts(httplib::Client& client, const std::string& path,
+                           const httplib::MultipartFormDataItems& items) {
+  return client.Post(path.c_str(), items);
+}
+
+planner::Vec2 centroid_of(const Json& polygon) {
+  std::vector<planner::Vec2> points;
+  for (const Json& p : polygon) points.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+  return planner::ConvexPolygon::from_points(points).centroid();
+}
+
+TEST(PerceiveRoute, APngBodyGivesTheObjectMapAndTheCalibration) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  const auto result = post(client, "/v1/perceive", kScenePng, "image/png");
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  EXPECT_EQ(result->get_header_value("Content-Type"), kJsonType);
+  const Json answer = parse(result->body);
+  const api::SceneRequest example = api::parse_scene_request_text(kSceneText);
+  ASSERT_EQ(answer.at("objects").size(), example.scene.objects.size()) << result->body;
+  for (const planner::Object& truth : example.scene.objects) {
+    double nearest = 1.0;
+    for (const Json& object : answer.at("objects")) {
+      const planner::Vec2 d = centroid_of(object.at("polygon")) - truth.polygon.centroid();
+      nearest = std::min(nearest, std::hypot(d.x, d.y));
+    }
+    EXPECT_LT(nearest, 0.003) << truth.id;
+  }
+  for (const Json& object : answer.at("objects")) {
+    EXPECT_GT(object.at("confidence").get<double>(), 0.5);
+    EXPECT_FALSE(object.at("contour_px").empty());
+  }
+  const Json& calibration = answer.at("calibration");
+  EXPECT_EQ(calibration.at("source"), "markers");
+  EXPECT_EQ(calibration.at("marker_ids"), Json::parse("[0, 1, 2, 3]"));
+  EXPECT_FALSE(calibration.at("intrinsics_given").get<bool>());
+  EXPECT_LT(calibration.at("reprojection_error_px").get<double>(), 1.0);
+  EXPECT_EQ(answer.at("image"), Json::parse(R"({"width": 1280, "height": 720})"));
+  EXPECT_GT(answer.at("perception_ms").get<double>(), 0.0);
+  EXPECT_TRUE(answer.at("rejected").empty());
+  EXPECT_EQ(answer.at("workspace"), Json::parse(R"({"min": [0.0, 0.0], "max": [0.6, 0.4]})"));
+}
+
+TEST(PerceiveRoute, MultipartWithDepthAndTheJsonPart) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  const auto result = post_parts(client, "/v1/perceive",
+                                 {part("image", kTablePng, "image/png"), part("depth", kTableDepth, "image/png"),
+                                  part("request", R"({"policy": "mog", "perception": {"depth_scale": 0.001}})",
+                                       "application/json")});
+  ASSERT_TRUE(result);
+  ASSERT_EQ(result->status, 200) << result->body;
+  const Json answer = parse(result->body);
+  // How well perception separates 20 objects is perception's own tests' business; the route
+  // must hand it the depth and the JSON part.
+  EXPECT_GE(answer.at("objects").size(), 15u) << result->body;
+  for (const Json& object : answer.at("objects")) EXPECT_EQ(object.at("height_source"), "depth") << object.dump();
+  EXPECT_EQ(answer.at("policy"), "mog");
+}
+
+TEST(PlanRoute, AnImageIsPerceivedThenPlannedAsItsSceneWouldBe) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  const auto perceived = post(client, "/v1/perceive", kScenePng, "image/png");
+  ASSERT_TRUE(perceived);
+  ASSERT_EQ(perceived->status, 200) << perceived->body;
+  const auto planned = post_parts(client, "/v1/plan", {part("image", kScenePng, "image/png")});
+  ASSERT_TRUE(planned);
+  ASSERT_EQ(planned->status, 200) << planned->body;
+  Json plan = parse(planned->body);
+  ASSERT_TRUE(plan.contains("perceived_scene"));
+  Json scene = plan.at("perceived_scene");
+  Json alone = parse(perceived->body);
+  scene.erase("perception_ms");
+  alone.erase("perception_ms");
+  EXPECT_EQ(scene.dump(), alone.dump());
+  plan.erase("perceived_scene");
+  // The /v1/perceive answer, posted as it is: the same plan.
+  const auto reposted = post(client, "/v1/plan", perceived->body);
+  ASSERT_TRUE(reposted);
+  ASSERT_EQ(reposted->status, 200) << reposted->body;
+  EXPECT_EQ(untimed(parse(reposted->body)).dump(), untimed(plan).dump());
+  EXPECT_EQ(untimed(plan).dump(), expected_plan(perceived->body).dump());
+  EXPECT_EQ(plan.at("metrics").at("trips"), 2);  // the example's plan: {a, b} after a push, then {c}
+}
+
+TEST(ImageErrors, EachBadImageIsNamedWithItsStatus) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  const std::string grey = grey_png(64, 48);
+  // The first error's pointer names the part (or the field of the JSON part) to blame.
+  const auto expect = [](const std::string& name, const httplib::Result& result, const std::string& path, int status,
+                         const std::string& type, const std::string& pointer) {
+    const Json problem = expect_problem(result, status, type, path);
+    ASSERT_FALSE(problem.at("errors").empty()) << name;
+    EXPECT_EQ(problem.at("errors").at(0).at("pointer"), pointer) << name << ": " << problem.dump();
+    EXPECT_FALSE(problem.at("errors").at(0).at("message").get<std::string>().empty()) << name;
+  };
+  expect("not an image", post(client, "/v1/perceive", "hello", "image/png"), "/v1/perceive", 400, "invalid-image",
+         "/image");
+  expect("truncated PNG", post(client, "/v1/perceive", kScenePng.substr(0, 4000), "image/png"), "/v1/perceive", 400,
+         "invalid-image", "/image");
+  expect("empty", post(client, "/v1/plan", "", "image/jpeg"), "/v1/plan", 400, "invalid-image", "/image");
+  expect("no markers", post(client, "/v1/perceive", grey, "image/png"), "/v1/perceive", 422, "invalid-request",
+         "/calibration");
+  expect("depth of another size",
+         post_parts(client, "/v1/perceive",
+                    {part("image", kScenePng, "image/png"), part("depth", depth_png(64, 48), "image/png")}),
+         "/v1/perceive", 422, "invalid-request", "/depth");
+  expect("8-bit depth",
+         post_parts(client, "/v1/perceive", {part("image", kScenePng, "image/png"), part("depth", grey, "image/png")}),
+         "/v1/perceive", 400, "invalid-image", "/depth");
+  expect("unknown part",
+         post_parts(client, "/v1/plan", {part("image", grey, "image/png"), part("colour", "red", "text/plain")}),
+         "/v1/plan", 422, "invalid-request", "/colour");
+  expect("no image part", post_parts(client, "/v1/perceive", {part("request", "{}", "application/json")}),
+         "/v1/perceive", 422, "invalid-request", "/image");
+  expect("image part of another type", post_parts(client, "/v1/perceive", {part("image", grey, "image/gif")}),
+         "/v1/perceive", 415, "unsupported-media-type", "/image");
+  expect("JSON to perceive", post(client, "/v1/perceive", "{}"), "/v1/perceive", 415, "unsupported-media-type", "");
+  expect("malformed JSON part",
+         post_parts(client, "/v1/perceive",
+                    {part("image", grey, "image/png"), part("request", "{\"calibration\":", "application/json")}),
+         "/v1/perceive", 400, "malformed-json", "");
+  expect("bad calibration field",
+         post_parts(client, "/v1/perceive",
+                    {part("image", grey, "image/png"),
+                     part("request", R"({"calibration": {"markers": {"size": -1}}})", "application/json")}),
+         "/v1/perceive", 422, "invalid-request", "/calibration/markers/size");
+  expect("multipart without a boundary", post(client, "/v1/perceive", "x", "multipart/form-data"), "/v1/perceive", 400,
+         "bad-request", "");
+  const auto still = post(client, "/v1/plan", kSceneText);
+  ASSERT_TRUE(still);
+  EXPECT_EQ(still->status, 200);
+}
+
+TEST(ImageErrors, TheImageLimitsComeFromTheConfig) {
+  ServerConfig config = test_config();
+  config.max_image_bytes = 100'000;
+  config.image_limits.max_side = 640;
+  RunningServer running(config);
+  httplib::Client client = running.client();
+  const auto large = post(client, "/v1/perceive", kScenePng, "image/png");
+  expect_problem(large, 413, "payload-too-large", "/v1/perceive");
+  ASSERT_TRUE(large);
+  EXPECT_EQ(large->get_header_value("Connection"), "close");
+  const Json wide = expect_problem(post(client, "/v1/perceive", grey_png(641, 10), "image/png"), 400,
+                                   "invalid-image", "/v1/perceive");
+  EXPECT_EQ(pointers(wide).at(0).first, "/image");
+  EXPECT_NE(pointers(wide).at(0).second.find("641x10"), std::string::npos) << wide.dump();
+  // The JSON body keeps its own, smaller limit.
+  config.max_body_bytes = 1000;
+  RunningServer json_limited(config);
+  httplib::Client other = json_limited.client();
+  expect_problem(post(other, "/v1/plan", "{\"objects\": []" + std::string(2000, ' ') + "}"), 413, "payload-too-large",
+                 "/v1/plan");
+  const Json part_too_large = expect_problem(
+      post_parts(other, "/v1/perceive",
+                 {part("image", grey_png(8, 8), "image/png"),
+                  part("request", std::string(2000, ' ') + "{}", "application/json")}),
+      413, "payload-too-large", "/v1/perceive");
+  EXPECT_EQ(pointers(part_too_large).at(0).first, "/request");
+}
+
+TEST(ImageErrors, TheDeadlineCoversPerception) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  for (const char* path : {"/v1/perceive", "/v1/plan"}) {
+    const auto result = post_parts(client, path, {part("image", kScenePng, "image/png"),
+                                                  part("request", R"({"deadline_ms": 1})", "application/json")});
+    expect_problem(result, 503, "deadline-exceeded", path);
+  }
+}
+
+TEST(ImageErrors, MediaTypesAreCaseInsensitiveForMultipartToo) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  const std::string boundary = "pushmogTestBoundary";
+  const std::string body = "--" + boundary + "\r\nContent-Disposition: form-data; name=\"image\"\r\n" +
+                           "Content-Type: IMAGE/PNG\r\n\r\n" + kScenePng + "\r\n--" + boundary + "--\r\n";
+  const auto result = post(client, "/v1/perceive", body, "Multipart/Form-Data; boundary=" + boundary);
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->status, 200) << result->body;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -594,6 +866,22 @@ TEST(OperationRoutes, MetricsCountRequestsByRouteMethodAndStatus) {
   EXPECT_TRUE(has(std::string(R"(pushmog_build_info{version=")") + PUSHMOG_VERSION + "\"} 1")) << text;
 }
 
+TEST(OperationRoutes, MetricsHavePerceptionTimeByRoute) {
+  RunningServer running;
+  httplib::Client client = running.client();
+  ASSERT_TRUE(post(client, "/v1/perceive", kScenePng, "image/png"));
+  ASSERT_TRUE(post_parts(client, "/v1/plan", {part("image", kScenePng, "image/png")}));
+  ASSERT_TRUE(post(client, "/v1/plan", kSceneText));  // no image: no perception time
+  const auto result = client.Get("/metrics");
+  ASSERT_TRUE(result);
+  const std::string& text = result->body;
+  EXPECT_NE(text.find("# TYPE pushmog_perception_duration_seconds histogram\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("pushmog_perception_duration_seconds_count{route=\"/v1/perceive\"} 1\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("pushmog_perception_duration_seconds_count{route=\"/v1/plan\"} 1\n"), std::string::npos)
+      << text;
+}
+
 // ---------------------------------------------------------------------------------------
 // Request ids and the access log
 
@@ -699,6 +987,18 @@ TEST(MetricsRegistry, HistogramBucketsAreCumulative) {
   EXPECT_NE(text.find("pushmog_build_info{version=\"1.2.3\"} 1\n"), std::string::npos);
 }
 
+TEST(MetricsRegistry, PerceptionHasAHistogramOfItsOwn) {
+  MetricsRegistry metrics("1", {0.1});
+  metrics.observe_perception("/v1/perceive", 0.05);
+  metrics.observe_perception("/v1/perceive", 0.5);
+  const std::string text = metrics.render();
+  EXPECT_NE(text.find("pushmog_perception_duration_seconds_bucket{route=\"/v1/perceive\",le=\"0.1\"} 1\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("pushmog_perception_duration_seconds_count{route=\"/v1/perceive\"} 2\n"), std::string::npos);
+  EXPECT_EQ(text.find("pushmog_http_request_duration_seconds_count"), std::string::npos) << text;
+}
+
 TEST(MetricsRegistry, InFlightGuardCountsWhileAlive) {
   MetricsRegistry metrics("1");
   {
@@ -722,6 +1022,13 @@ TEST(ProblemMapping, ExceptionsMapToStatuses) {
   EXPECT_EQ(scene.status, 422);
   ASSERT_EQ(scene.errors.size(), 1u);
   EXPECT_EQ(scene.errors[0].pointer, "/objects/1/polygon");
+  const Problem unreadable = mapped(ImageUnreadable("depth", "depth must be a 16-bit single-channel PNG"));
+  EXPECT_EQ(unreadable.status, 400);
+  EXPECT_EQ(unreadable.kind, ProblemKind::invalid_image);
+  EXPECT_EQ(unreadable.errors, (std::vector<api::FieldError>{{"/depth", "depth must be a 16-bit single-channel PNG"}}));
+  const Problem unusable = mapped(perception::PerceptionError("calibration", "markers 2 and 3 not found"));
+  EXPECT_EQ(unusable.status, 422);
+  EXPECT_EQ(unusable.errors, (std::vector<api::FieldError>{{"/calibration", "markers 2 and 3 not found"}}));
 }
 
 TEST(ProblemMapping, InternalErrorsKeepTheirTextOutOfTheBody) {

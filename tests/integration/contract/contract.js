@@ -2,10 +2,13 @@
 // two broken copies that it must refuse, so that a validator that accepts anything fails the
 // test); (b) the running server's answers, for happy paths and the whole bad-input corpus, match
 // the documented status, media type, headers and response schema (ajv, JSON Schema 2020-12),
-// with every answer object closed to undocumented fields; (c) the schemas agree with the server
-// on requests: what the server plans, the request schema accepts; what it refuses as malformed
-// or invalid, the schema rejects too (but for the cases marked `# schema: semantic`: convexity,
-// overlaps and the like, which no JSON Schema can state); (d) the document's examples validate.
+// with every answer object closed to undocumented fields, the image routes' answers among them
+// (the example scene's image, raw and multipart with depth, perceived and planned); (c) the
+// schemas agree with the server on requests: what the server plans, the request schema
+// accepts (a /v1/perceive answer posted back as a scene request among them); what it refuses
+// as malformed or invalid, the schema rejects too (but for the cases marked `# schema:
+// semantic`: convexity, overlaps and the like, which no JSON Schema can state); (d) the
+// document's examples validate.
 //
 // Usage: node contract.js --spec api/openapi.yaml --base http://127.0.0.1:PORT --pushmog CLI
 //          --data tests/data --cases tests/integration/bad --gen tests/integration/gen_case.sh --work DIR
@@ -98,7 +101,8 @@ function mediaTypeMatches(documented, actual) {
 
 async function send(method, route, { body, contentType = 'application/json', headers = {} } = {}) {
   const requestHeaders = { ...headers };
-  if (body !== undefined) requestHeaders['content-type'] = contentType;
+  // contentType null: fetch writes it (a FormData body's, with its boundary).
+  if (body !== undefined && contentType !== null) requestHeaders['content-type'] = contentType;
   const init = { method, headers: requestHeaders };
   if (body !== undefined) init.body = body;
   const response = await fetch(args.base + route, init);
@@ -265,7 +269,7 @@ async function main() {
     const answer = await send(method, route, options);
     if (options.expect !== undefined) check(`${name}: status ${options.expect}`, answer.status === options.expect, `got ${answer.status}: ${answer.text.slice(0, 300)}`);
     const body = checkAnswer(name, method, route, answer);
-    if (method === 'POST' && planningRoutes.has(route) && options.body !== undefined &&
+    if (method === 'POST' && planningRoutes.has(route) && typeof options.body === 'string' &&
         [200, 400, 422].includes(answer.status)) {
       checkRequestAgreement(name, route, options.body, answer.status, options.semantic);
     }
@@ -310,6 +314,30 @@ async function main() {
       lifted.every(([id, cluster]) => owner.get(id) === cluster), JSON.stringify(lifted).slice(0, 300));
   }
   await exchange('empty scene', 'POST', '/v1/plan', { body: '{"objects": []}', expect: 200 });
+
+  // The image routes, on the example scene's image and the 20-object table with depth.
+  const scenePng = fs.readFileSync(path.join(args.data, 'scene-small.png'));
+  const tablePng = fs.readFileSync(path.join(args.data, 'table-20.png'));
+  const tableDepth = fs.readFileSync(path.join(args.data, 'table-20-depth.png'));
+  const perceived = await exchange('/v1/perceive PNG', 'POST', '/v1/perceive',
+    { body: scenePng, contentType: 'image/png', expect: 200 });
+  const parts = new FormData();
+  parts.append('image', new Blob([tablePng], { type: 'image/png' }), 'table-20.png');
+  parts.append('depth', new Blob([tableDepth], { type: 'image/png' }), 'table-20-depth.png');
+  parts.append('request', new Blob(['{"policy": "mog", "options": {"seed": 5}}'], { type: 'application/json' }));
+  await exchange('/v1/perceive multipart with depth', 'POST', '/v1/perceive',
+    { body: parts, contentType: null, expect: 200 });
+  const imagePlan = await exchange('/v1/plan PNG', 'POST', '/v1/plan',
+    { body: scenePng, contentType: 'image/png', expect: 200 });
+  check('/v1/plan PNG carries the perceived scene', imagePlan && imagePlan.perceived_scene !== undefined);
+  if (perceived) {
+    // Posted back as it is: a scene request, which the schema must accept too.
+    await exchange('/v1/perceive answer posted to /v1/plan', 'POST', '/v1/plan',
+      { body: JSON.stringify(perceived), expect: 200 });
+    const answers = api.paths['/v1/perceive'].post.responses['200'].content['application/json'];
+    const example = answers.examples['example-scene'].value;
+    check('the PerceivedSmall example is a SceneRequest', sceneValidator(example), errorText(sceneValidator));
+  }
   await exchange('request id over 128 characters', 'GET', '/livez', { headers: { 'x-request-id': 'x'.repeat(129) }, expect: 200 });
   await exchange('HEAD-less unknown route', 'GET', '/nothing/here', { expect: 404 });
   await exchange('DELETE on plan', 'DELETE', '/v1/plan', { expect: 405 });

@@ -1,5 +1,5 @@
-// What pushmog-server is started with: the listener, the worker pool, the input limits and the
-// log level. main() fills it from flags and PUSHMOG_* environment variables.
+// What pushmog-server is started with: the listener, the worker pool, the input limits (bodies,
+// requests, images) and the log level. main() fills it from flags and PUSHMOG_* environment variables.
 #pragma once
 
 #include <chrono>
@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "pushmog/api/limits.hpp"
+#include "pushmog/planner/perception.hpp"
 
 namespace pushmog::server {
 
@@ -21,8 +22,10 @@ struct ServerConfig {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: the system picks a free one (Server::bind returns it)
   unsigned threads = 1;
-  std::size_t max_body_bytes = 8 * 1024 * 1024;
+  std::size_t max_body_bytes = 8 * 1024 * 1024;   // a JSON body, and the JSON part of an image request
+  std::size_t max_image_bytes = 32 * 1024 * 1024;  // an image body or a whole multipart body
   api::Limits limits;
+  perception::ImageLimits image_limits;  // an image's sides and pixels, read before it is decoded
   LogLevel log_level = LogLevel::info;
   // How long an idle keep-alive connection is kept. stop() waits for idle connections up to
   // this long, so tests lower it.

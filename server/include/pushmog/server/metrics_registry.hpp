@@ -1,5 +1,6 @@
 // The service's Prometheus metrics: requests by route, method and status, a latency histogram
-// per route, the requests in flight and the build. Rendered as text exposition format 0.0.4.
+// per route, a histogram of perception's time per route, the requests in flight and the build.
+// Rendered as text exposition format 0.0.4.
 // Thread-safe: every request thread records into one registry.
 #pragma once
 
@@ -24,6 +25,8 @@ class MetricsRegistry {
   // every distinct label value is a time series kept for the life of the process.
   void count_request(std::string_view route, std::string_view method, int status);
   void observe_duration(std::string_view route, double seconds);
+  // Decoding and perceiving an image request's image, seconds.
+  void observe_perception(std::string_view route, double seconds);
   void request_started();
   void request_finished();
 
@@ -35,12 +38,18 @@ class MetricsRegistry {
     double sum = 0.0;
     std::uint64_t count = 0;
   };
+  using Histograms = std::map<std::string, Histogram, std::less<>>;
+
+  void observe(Histograms& histograms, std::string_view route, double seconds);
+  void render_histograms(std::string& text, std::string_view name, std::string_view help,
+                         const Histograms& histograms) const;
 
   std::string version_;
   std::vector<double> buckets_;
   mutable std::mutex mutex_;
   std::map<std::tuple<std::string, std::string, int>, std::uint64_t> requests_;
-  std::map<std::string, Histogram, std::less<>> durations_;
+  Histograms durations_;
+  Histograms perception_;
   std::int64_t in_flight_ = 0;
 };
 
