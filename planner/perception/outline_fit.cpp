@@ -8,9 +8,8 @@
 namespace pushmog::perception {
 namespace {
 
-// The profile across an edge runs from kOutside pixels outside the coarse edge to kInside
-// inside it: the mask's boundary is within a pixel or two of the true edge.
-constexpr double kOutside = 2.5;
+// The profile across an edge runs from `outside_reach` pixels outside the coarse edge to
+// kInside inside it: the mask's boundary is within a pixel or two of the true edge.
 constexpr double kInside = 2.0;
 constexpr double kStep = 0.25;
 // Below this colour difference across an edge (grey levels) there is no edge to find: the
@@ -121,7 +120,8 @@ double median(std::vector<double> values) {
 
 }  // namespace
 
-std::optional<Outline> fit_outline(const std::vector<cv::Point>& contour, const cv::Mat& image, int max_vertices) {
+std::optional<Outline> fit_outline(const std::vector<cv::Point>& contour, const cv::Mat& image, int max_vertices,
+                                   double outside_reach) {
   if (contour.size() < 3) return std::nullopt;
   std::vector<cv::Point> hull;
   cv::convexHull(contour, hull);
@@ -158,12 +158,12 @@ std::optional<Outline> fit_outline(const std::vector<cv::Point>& contour, const 
     std::vector<cv::Point2d> crossings;
     for (double s = 0.15 * length; s <= 0.85 * length; s += 1.0) {
       const cv::Point2d p = a + s * t;
-      const cv::Vec3d outside = sample(image, p + kOutside * normal);
+      const cv::Vec3d outside = sample(image, p + outside_reach * normal);
       const double full = cv::norm(sample(image, p - kInside * normal) - outside);
       if (full < kMinContrast) continue;
       contrasts.push_back(full);
-      double previous_d = kOutside, previous_g = 0.0;
-      for (double d = kOutside - kStep; d >= -kInside - 1e-9; d -= kStep) {
+      double previous_d = outside_reach, previous_g = 0.0;
+      for (double d = outside_reach - kStep; d >= -kInside - 1e-9; d -= kStep) {
         const double g = cv::norm(sample(image, p + d * normal) - outside);
         if (g >= 0.5 * full) {
           const double f = (0.5 * full - previous_g) / std::max(1e-9, g - previous_g);

@@ -17,8 +17,11 @@ struct Outline {
   double contrast = 0.0;              // median colour distance across the edges, grey levels
 };
 
-// `contour` is the region's outer contour in `image` (CV_8UC3) coordinates. Nullopt when the
-// region is too small to have a polygon.
-std::optional<Outline> fit_outline(const std::vector<cv::Point>& contour, const cv::Mat& image, int max_vertices);
+// `contour` is the region's outer contour in `image` (CV_8UC3) coordinates. The colour outside
+// an edge is read `outside_reach` pixels beyond the mask's boundary: far enough to be past the
+// blur, near enough not to be past a thin band of another colour (a wall seen edge-on). Nullopt
+// when the region is too small to have a polygon.
+std::optional<Outline> fit_outline(const std::vector<cv::Point>& contour, const cv::Mat& image, int max_vertices,
+                                   double outside_reach);
 
 }  // namespace pushmog::perception

@@ -10,9 +10,10 @@ using planner::Vec2;
 
 // A footprint edge this close to the nadir (metres) shows too little parallax to measure.
 constexpr double kMinNadirDistance = 0.02;
-// Directions within this of the one toward the nadir see the footprint's near side.
-constexpr double kHalfFan = 40.0 * 3.14159265358979323846 / 180.0;
-constexpr int kFanDirections = 9;
+// Silhouette edges shorter than this (metres) are corners, not walls to measure; an edge
+// faces the nadir when its normal is within acos(kFacing) of the direction to it.
+constexpr double kMinEdge = 0.004;
+constexpr double kFacing = 0.26;
 // Scales outside these bounds pair edges that do not correspond: an object is at most a
 // fifth as tall as the camera is high, and rounding lets a scale fall a little below 1.
 constexpr double kMinScale = 0.98;
@@ -47,27 +48,42 @@ std::vector<Vec2> clip_convex(std::vector<Vec2> subject, std::span<const Vec2> c
 }  // namespace
 
 std::optional<double> parallax_scale(std::span<const Vec2> silhouette, std::span<const Vec2> top, Vec2 nadir) {
-  if (silhouette.empty() || top.empty()) return std::nullopt;
-  Vec2 centre;
-  for (const Vec2 p : top) centre += p;
-  centre = centre / static_cast<double>(top.size());
-  const Vec2 toward = nadir - centre;
-  if (planner::norm(toward) < 1e-6) return std::nullopt;
-  const double base = planner::angle_of(toward);
-  std::vector<double> scales;
-  for (int k = 0; k < kFanDirections; ++k) {
-    const double angle = base - kHalfFan + 2.0 * kHalfFan * k / (kFanDirections - 1);
-    const Vec2 u = planner::unit_vector(angle);
+  if (silhouette.size() < 3 || top.empty()) return std::nullopt;
+  std::vector<std::pair<double, double>> scales;  // (scale, weight)
+  // A wall's width is measured to about the same fraction of a pixel whatever the gap, so the
+  // scale's error falls with the gap: the weight is the edge's length times the gap squared.
+  const auto measure = [&](Vec2 u, double length) {
     const double n = planner::dot(nadir, u);
     const double footprint_gap = n - support(silhouette, u);
-    // Only where the nadir lies beyond the object (the object does not cover it that way).
-    if (footprint_gap < kMinNadirDistance) continue;
+    if (footprint_gap < kMinNadirDistance) return;
     const double scale = (n - support(top, u)) / footprint_gap;
-    if (scale >= kMinScale && scale <= kMaxScale) scales.push_back(scale);
+    if (scale >= kMinScale && scale <= kMaxScale) scales.emplace_back(scale, length * footprint_gap * footprint_gap);
+  };
+  // Normal to the silhouette's edges that face the nadir both supports are edges (the
+  // footprint's and its image on the top face), not vertices: a top face whose corners the
+  // mask rounded off still measures true.
+  for (std::size_t i = 0; i < silhouette.size(); ++i) {
+    const Vec2 a = silhouette[i], b = silhouette[(i + 1) % silhouette.size()];
+    const double length = planner::norm(b - a);
+    if (length < kMinEdge) continue;
+    // Outward (the polygon is counter-clockwise). An edge with the nadir beyond it is a
+    // footprint edge; one seen nearly edge-on shows too thin a wall to measure.
+    const Vec2 u{(b - a).y / length, -(b - a).x / length};
+    const Vec2 to_nadir = nadir - (a + b) * 0.5;
+    const double distance = planner::norm(to_nadir);
+    if (distance > 1e-9 && planner::dot(u, to_nadir) >= kFacing * distance) measure(u, length);
   }
   if (scales.empty()) return std::nullopt;
-  std::nth_element(scales.begin(), scales.begin() + static_cast<std::ptrdiff_t>(scales.size() / 2), scales.end());
-  return std::max(1.0, scales[scales.size() / 2]);
+  // The weighted median.
+  std::sort(scales.begin(), scales.end());
+  double total = 0.0;
+  for (const auto& entry : scales) total += entry.second;
+  double running = 0.0;
+  for (const auto& [scale, weight] : scales) {
+    running += weight;
+    if (running >= 0.5 * total) return std::max(1.0, scale);
+  }
+  return std::max(1.0, scales.back().first);
 }
 
 std::vector<Vec2> footprint_from_silhouette(std::span<const Vec2> silhouette, Vec2 nadir, double scale) {

@@ -23,12 +23,21 @@ using planner::Vec2;
 // A silhouette has its n edges and two more where the walls turn out of view.
 constexpr int kMaxSilhouetteVertices = 12;
 constexpr int kMaxFootprintVertices = 8;
+// Outside a silhouette is table or shadow; outside a top face, often a wall a pixel or two wide.
+constexpr double kSilhouetteReach = 2.5;
+constexpr double kTopReach = 1.5;
 // Footprint edges shorter than this (metres) are corners rounded by blur, not edges.
 constexpr double kMinFootprintEdge = 0.0045;
 constexpr double kMinFootprintTurn = 12.0 * CV_PI / 180.0;
-// Walls are seen when the region's dimmer pixels are at least this much darker than its top.
-constexpr double kWallContrast = 0.12;
-constexpr double kMinWallFraction = 0.03;
+// A wall's colour is the top's times a factor in this range (the light falls on it at a slant),
+// within a chromaticity tolerance (a fraction of the colour's length) plus noise (grey levels).
+constexpr float kDimmestWall = 0.2F;
+constexpr float kBrightestWall = 0.82F;
+constexpr float kWallChroma = 0.12F;
+constexpr float kWallNoise = 8.0F;
+// Walls are seen when at least this many of the region's pixels have a wall's colour.
+constexpr int kMinWallPixels = 12;
+constexpr double kMinWallFraction = 0.015;
 // The region is dilated by this margin when cut from the image, so that edge profiles have
 // pixels on both sides.
 constexpr int kCropMargin = 6;
@@ -141,52 +150,49 @@ struct TopFace {
 // top faces the light, the walls do not. Pixels go to the nearest of the top's colour, the
 // walls' and the table's, so that the blend of a wall with the table is not taken for top.
 TopFace top_face(const cv::Mat& region, const cv::Mat& image, const cv::Mat& table) {
-  // The classes are learnt from the interior: the outline's pixels blend with the table.
+  // The top's colour: the brighter half of the interior (the outline's pixels blend with the
+  // table; walls are darker).
   cv::Mat interior;
   cv::erode(region, interior, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-  std::vector<float> ratios;
-  std::vector<cv::Point> pixels;
+  std::vector<std::pair<float, cv::Vec3f>> inside;
   for (int r = 0; r < region.rows; ++r) {
     for (int c = 0; c < region.cols; ++c) {
       if (interior.at<std::uint8_t>(r, c) == 0) continue;
       const cv::Vec3b v = image.at<cv::Vec3b>(r, c);
       const cv::Vec3f t = table.at<cv::Vec3f>(r, c);
-      ratios.push_back((static_cast<float>(v[0] + v[1] + v[2]) + 1.0F) / (t[0] + t[1] + t[2] + 1.0F));
-      pixels.emplace_back(c, r);
+      inside.emplace_back((static_cast<float>(v[0] + v[1] + v[2]) + 1.0F) / (t[0] + t[1] + t[2] + 1.0F),
+                          cv::Vec3f(v[0], v[1], v[2]));
     }
   }
-  if (ratios.empty()) return {region, false};
-  // Two-means on the brightness ratio.
-  float threshold = std::accumulate(ratios.begin(), ratios.end(), 0.0F) / static_cast<float>(ratios.size());
-  double low_mean = 0.0, high_mean = 0.0;
-  std::size_t low_count = 0;
-  for (int round = 0; round < 12; ++round) {
-    double low = 0.0, high = 0.0;
-    std::size_t lows = 0;
-    for (float q : ratios) {
-      if (q < threshold) {
-        low += q;
-        ++lows;
-      } else {
-        high += q;
-      }
+  if (inside.empty()) return {region, false};
+  const auto half = inside.begin() + static_cast<std::ptrdiff_t>(inside.size() / 2);
+  std::nth_element(inside.begin(), half, inside.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  cv::Vec3f top_colour(0, 0, 0);
+  for (auto it = half; it != inside.end(); ++it) top_colour += it->second;
+  top_colour /= static_cast<float>(std::distance(half, inside.end()));
+  const float top_norm2 = std::max(1.0F, top_colour.dot(top_colour));
+
+  // A wall is the top's colour dimmed: Lambertian shading keeps the chromaticity.
+  cv::Vec3f wall_colour(0, 0, 0);
+  int walls = 0;
+  for (int r = 0; r < region.rows; ++r) {
+    for (int c = 0; c < region.cols; ++c) {
+      if (region.at<std::uint8_t>(r, c) == 0) continue;
+      const cv::Vec3b b = image.at<cv::Vec3b>(r, c);
+      const cv::Vec3f v(b[0], b[1], b[2]);
+      const float k = v.dot(top_colour) / top_norm2;
+      if (k < kDimmestWall || k > kBrightestWall) continue;
+      const cv::Vec3f off = v - k * top_colour;
+      if (off.dot(off) > kWallChroma * kWallChroma * k * k * top_norm2 + kWallNoise * kWallNoise) continue;
+      wall_colour += v;
+      ++walls;
     }
-    if (lows == 0 || lows == ratios.size()) break;
-    low_mean = low / static_cast<double>(lows);
-    high_mean = high / static_cast<double>(ratios.size() - lows);
-    low_count = lows;
-    threshold = static_cast<float>(0.5 * (low_mean + high_mean));
   }
-  const bool walls = static_cast<double>(low_count) >= kMinWallFraction * static_cast<double>(ratios.size()) &&
-                     high_mean - low_mean >= kWallContrast * high_mean;
-  if (!walls) return {region, false};
-  cv::Vec3f top_colour(0, 0, 0), wall_colour(0, 0, 0);
-  for (std::size_t i = 0; i < pixels.size(); ++i) {
-    const cv::Vec3b v = image.at<cv::Vec3b>(pixels[i]);
-    (ratios[i] < threshold ? wall_colour : top_colour) += cv::Vec3f(v[0], v[1], v[2]);
+  if (walls < std::max(kMinWallPixels, static_cast<int>(kMinWallFraction * cv::countNonZero(region)))) {
+    return {region, false};
   }
-  top_colour /= static_cast<float>(ratios.size() - low_count);
-  wall_colour /= static_cast<float>(low_count);
+  wall_colour /= static_cast<float>(walls);
   cv::Mat top = cv::Mat::zeros(region.size(), CV_8U);
   for (int r = 0; r < region.rows; ++r) {
     for (int c = 0; c < region.cols; ++c) {
@@ -332,7 +338,7 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
       // The contour in image coordinates; edge profiles sample the whole image.
       const cv::Point offset(roi.x + box.x, roi.y + box.y);
       for (cv::Point& p : contour) p += offset;
-      const auto outline = fit_outline(contour, wrap(image), kMaxSilhouetteVertices);
+      const auto outline = fit_outline(contour, wrap(image), kMaxSilhouetteVertices, kSilhouetteReach);
       if (!outline) continue;
 
       std::vector<Vec2> silhouette;
@@ -370,7 +376,7 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
           std::vector<cv::Point> top_contour = outer_contour(top.mask);
           for (cv::Point& p : top_contour) p += offset;
           std::vector<Vec2> top_points;
-          if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices)) {
+          if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices, kTopReach)) {
             for (const cv::Point2d& p : top_outline->vertices) top_points.push_back(to_table(calibration.image_to_table, p));
           }
           if (const auto measured = parallax_scale(silhouette, counter_clockwise(std::move(top_points)), nadir)) {

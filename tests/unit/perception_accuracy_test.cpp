@@ -74,25 +74,16 @@ double quantile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
-// The bar is 2 mm for every object. Today a few objects in a thousand (acute
-// triangles far from the nadir, whose top face's parallax is measured badly) miss it by up to
-// 2 mm more, so the bar is asserted on the 99th percentile and the worst case is bounded at
-// 4 mm; the printed statistics say how many exceed 2 mm.
+// The bar: every object's centroid and minimum width within 2 mm.
 constexpr double kBar = 0.002;
-constexpr double kWorst = 0.004;
 
 int over_bar(const std::vector<double>& errors) {
   return static_cast<int>(std::count_if(errors.begin(), errors.end(), [](double e) { return e >= kBar; }));
 }
 
 void expect_accurate(const Errors& e, const std::string& where) {
-  EXPECT_LT(quantile(e.centroid, 1.0), kWorst) << where;
-  EXPECT_LT(quantile(e.width, 1.0), kWorst) << where;
-}
-
-void expect_bar_met(const Errors& e) {
-  EXPECT_LT(quantile(e.centroid, 0.99), kBar);
-  EXPECT_LT(quantile(e.width, 0.99), kBar);
+  EXPECT_LT(quantile(e.centroid, 1.0), kBar) << where;
+  EXPECT_LT(quantile(e.width, 1.0), kBar) << where;
 }
 
 void print(const char* title, const Errors& e) {
@@ -197,7 +188,6 @@ TEST(PerceptionAccuracy, TwentyRendered34ObjectScenes) {
   }
   print("20 rendered scenes of 34 objects", all);
   EXPECT_EQ(all.objects, 34 * kScenes);
-  expect_bar_met(all);
   EXPECT_GE(all.resolvable_right, static_cast<int>(0.9 * all.resolvable_objects));
   EXPECT_GE(all.vertex_right, static_cast<int>(0.75 * all.objects));
 }
