@@ -47,8 +47,9 @@ std::vector<Vec2> clip_convex(std::vector<Vec2> subject, std::span<const Vec2> c
 
 }  // namespace
 
-std::optional<double> parallax_scale(std::span<const Vec2> silhouette, std::span<const Vec2> top, Vec2 nadir) {
-  if (silhouette.size() < 3 || top.empty()) return std::nullopt;
+std::optional<double> parallax_scale(std::span<const Vec2> silhouette, const std::vector<bool>& open_edges,
+                                     std::span<const Vec2> top, Vec2 nadir) {
+  if (silhouette.size() < 3 || top.empty() || open_edges.size() != silhouette.size()) return std::nullopt;
   std::vector<std::pair<double, double>> scales;  // (scale, weight)
   // A wall's width is measured to about the same fraction of a pixel whatever the gap, so the
   // scale's error falls with the gap: the weight is the edge's length times the gap squared.
@@ -65,7 +66,7 @@ std::optional<double> parallax_scale(std::span<const Vec2> silhouette, std::span
   for (std::size_t i = 0; i < silhouette.size(); ++i) {
     const Vec2 a = silhouette[i], b = silhouette[(i + 1) % silhouette.size()];
     const double length = planner::norm(b - a);
-    if (length < kMinEdge) continue;
+    if (length < kMinEdge || !open_edges[i]) continue;
     // Outward (the polygon is counter-clockwise). An edge with the nadir beyond it is a
     // footprint edge; one seen nearly edge-on shows too thin a wall to measure.
     const Vec2 u{(b - a).y / length, -(b - a).x / length};

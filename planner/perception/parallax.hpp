@@ -16,7 +16,10 @@ namespace pushmog::perception {
 // s measured from the image: in directions toward the nadir the silhouette's extent is the
 // footprint's, the top face's is s times further from N. Nullopt when the object covers the
 // nadir or no direction gives a plausible scale.
-std::optional<double> parallax_scale(std::span<const planner::Vec2> silhouette, std::span<const planner::Vec2> top,
+// `open_edges[i]` says whether silhouette edge i (vertex i to i + 1) has table beyond it:
+// an edge against another object is where the two meet, not a footprint edge.
+std::optional<double> parallax_scale(std::span<const planner::Vec2> silhouette, const std::vector<bool>& open_edges,
+                                     std::span<const planner::Vec2> top,
                       planner::Vec2 nadir);
 
 // The footprint: the silhouette intersected with itself scaled by 1/s about the nadir (both

@@ -210,6 +210,28 @@ TopFace top_face(const cv::Mat& region, const cv::Mat& image, const cv::Mat& tab
   return {top, true};
 }
 
+// Whether each edge of the (counter-clockwise, table-frame) silhouette has table just beyond it,
+// read from the foreground mask (`roi` pixels) at `reach` metres outside three points of it.
+std::vector<bool> open_edges(const std::vector<Vec2>& silhouette, const cv::Mat& foreground,
+                             const planner::Matrix3& table_to_image, const cv::Rect& roi, double reach) {
+  std::vector<bool> open(silhouette.size(), true);
+  for (std::size_t i = 0; i < silhouette.size(); ++i) {
+    const Vec2 a = silhouette[i], b = silhouette[(i + 1) % silhouette.size()];
+    const double length = planner::norm(b - a);
+    if (length <= 0.0) continue;
+    const Vec2 outward = Vec2{(b - a).y, -(b - a).x} / length;
+    for (const double t : {0.25, 0.5, 0.75}) {
+      const auto p = planner::apply_homography(table_to_image, a + (b - a) * t + outward * reach);
+      if (!p) continue;
+      const int c = static_cast<int>(std::lround(p->x)) - roi.x, r = static_cast<int>(std::lround(p->y)) - roi.y;
+      if (c >= 0 && r >= 0 && c < foreground.cols && r < foreground.rows && foreground.at<std::uint8_t>(r, c) != 0) {
+        open[i] = false;
+      }
+    }
+  }
+  return open;
+}
+
 // How far the nadir lies beyond the silhouette, seen from the silhouette's centre: the
 // distance over which the walls show parallax. 0 or less when the object covers the nadir.
 double nadir_gap(const std::vector<Vec2>& silhouette, Vec2 nadir) {
@@ -358,6 +380,16 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
       }
       // The parallax scale of an object `h` tall, 1 for one at the camera's height or above.
       const auto scale_of = [&](double h) { return h > 0.0 && h < centre.z ? centre.z / (centre.z - h) : 1.0; };
+      // The top face's polygon, where walls show it apart from the silhouette.
+      std::vector<Vec2> top_polygon;
+      if (top.walls_visible) {
+        std::vector<cv::Point> top_contour = outer_contour(top.mask);
+        for (cv::Point& p : top_contour) p += offset;
+        if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices, kTopReach)) {
+          for (const cv::Point2d& p : top_outline->vertices) top_polygon.push_back(to_table(calibration.image_to_table, p));
+          top_polygon = counter_clockwise(std::move(top_polygon));
+        }
+      }
       double scale = 1.0;
       if (top_heights.size() >= kMinDepthReadings) {
         object.height = median(std::move(top_heights));
@@ -372,14 +404,9 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
         scale = prior;
         object.height_source = PerceivedObject::HeightSource::assumed;
         const double gap = nadir_gap(silhouette, nadir);
-        if (top.walls_visible && gap > 0.0) {
-          std::vector<cv::Point> top_contour = outer_contour(top.mask);
-          for (cv::Point& p : top_contour) p += offset;
-          std::vector<Vec2> top_points;
-          if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices, kTopReach)) {
-            for (const cv::Point2d& p : top_outline->vertices) top_points.push_back(to_table(calibration.image_to_table, p));
-          }
-          if (const auto measured = parallax_scale(silhouette, counter_clockwise(std::move(top_points)), nadir)) {
+        if (!top_polygon.empty() && gap > 0.0) {
+          const std::vector<bool> open = open_edges(silhouette, foreground, table_to_image, roi, 3.0 * metres_per_pixel);
+          if (const auto measured = parallax_scale(silhouette, open, top_polygon, nadir)) {
             const double measured_sigma = kWallEdgeSigmaPx * metres_per_pixel / gap;
             const double w_measured = 1.0 / (measured_sigma * measured_sigma);
             const double w_prior = 1.0 / (prior_sigma * prior_sigma);
@@ -389,8 +416,13 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
         }
         object.height = scale > 1.0 ? centre.z * (1.0 - 1.0 / scale) : options.default_height;
       }
+      // The top face lies inside the silhouette: a corner of it that the silhouette's fit cut
+      // off is put back before the footprint is taken from the silhouette.
+      std::vector<Vec2> outline_points = silhouette;
+      outline_points.insert(outline_points.end(), top_polygon.begin(), top_polygon.end());
+      const std::vector<Vec2> whole = planner::convex_hull(outline_points).vertices();
       const std::vector<Vec2> footprint =
-          simplify_footprint(counter_clockwise(footprint_from_silhouette(silhouette, nadir, scale)));
+          simplify_footprint(counter_clockwise(footprint_from_silhouette(whole, nadir, scale)));
       if (footprint.size() < 3 || signed_area(footprint) < options.min_area) continue;
       // Restoring corners can leave a vertex a hair inside its neighbours' chord; the hull is
       // the convex polygon the answer promises.

@@ -16,6 +16,8 @@ constexpr double kColourSeparation = 0.05;
 // A one-object outline has no concavity deeper than noise; and cuts must leave convex parts.
 constexpr double kMinDefectDepth = 2.5;  // pixels
 constexpr double kMinPartSolidity = 0.9;
+// A region this solid is one convex object, whatever its outline's pixel noise.
+constexpr double kConvexEnough = 0.98;
 constexpr int kMaxSplitDepth = 6;
 
 double solidity(const std::vector<cv::Point>& contour) {
@@ -103,7 +105,7 @@ std::optional<std::vector<cv::Mat>> split_by_feature(const cv::Mat& region, cons
 // its two deepest concavities, or along an edge continued from the deepest one.
 std::optional<std::vector<cv::Mat>> split_by_shape(const cv::Mat& region, int min_pixels) {
   const std::vector<cv::Point> contour = largest_contour(region);
-  if (contour.size() < 8) return std::nullopt;
+  if (contour.size() < 8 || solidity(contour) >= kConvexEnough) return std::nullopt;
   std::vector<int> hull;
   cv::convexHull(contour, hull, false, false);
   if (hull.size() < 3) return std::nullopt;
@@ -122,35 +124,47 @@ std::optional<std::vector<cv::Mat>> split_by_shape(const cv::Mat& region, int mi
     const int n = static_cast<int>(contour.size());
     return cv::Point2d(contour[static_cast<std::size_t>(((i % n) + n) % n)]);
   };
-  const int deepest = defects[0][2];
-  const cv::Point2d corner = at(deepest);
-  std::vector<std::pair<cv::Point2d, cv::Point2d>> cuts;
-  if (defects.size() >= 2) {
-    const cv::Point2d other = at(defects[1][2]);
-    const cv::Point2d d = other - corner;
-    const double length = cv::norm(d);
-    // Two concavities at one point (a corner touching an edge): cut across the neck.
-    const cv::Point2d along = length > 1.0 ? d / length : cv::Point2d(1, 0);
-    cuts.emplace_back(corner - 2.0 * along, other + 2.0 * along);
-  }
-  for (int side : {-1, 1}) {
-    const cv::Point2d d = corner - at(deepest + side * 5);
-    const double length = cv::norm(d);
-    if (length > 0.5) cuts.emplace_back(corner - 1.0 * d / length, corner + diameter * d / length);
-  }
   const double before = solidity(contour);
-  std::optional<std::vector<cv::Mat>> best;
-  double best_score = before + 0.02;
-  for (const auto& [from, to] : cuts) {
+  // The parts a straight cut leaves, when they are convex enough and more so than the region.
+  const auto try_cut = [&](cv::Point2d from, cv::Point2d to) -> std::optional<std::pair<double, std::vector<cv::Mat>>> {
     cv::Mat cut = region.clone();
     cv::line(cut, from, to, cv::Scalar(0), 2, cv::LINE_8);
     std::vector<cv::Mat> parts = parts_of(cut, min_pixels);
-    if (parts.size() < 2) continue;
+    if (parts.size() < 2) return std::nullopt;
     double score = 1.0;
     for (const cv::Mat& part : parts) score = std::min(score, solidity(largest_contour(part)));
-    if (score >= kMinPartSolidity && score > best_score) {
-      best_score = score;
-      best = std::move(parts);
+    if (score < kMinPartSolidity || score <= before + 0.02) return std::nullopt;
+    return std::pair{score, std::move(parts)};
+  };
+  const int deepest = defects[0][2];
+  const cv::Point2d corner = at(deepest);
+  // Two objects that touch leave a concavity either side of where they meet: the cut joins
+  // the two, and is tried first.
+  if (defects.size() >= 2) {
+    const cv::Point2d other = at(defects[1][2]);
+    cv::Point2d along = other - corner;
+    if (cv::norm(along) < 1.0) {
+      // Both at one point (a corner touching an edge): across the neck, from one
+      // concavity's mouth toward the other's.
+      along = 0.5 * (at(defects[1][0]) + at(defects[1][1])) - 0.5 * (at(defects[0][0]) + at(defects[0][1]));
+    }
+    const double length = cv::norm(along);
+    if (length > 1e-9) {
+      along /= length;
+      if (auto parts = try_cut(corner - 2.0 * along, other + 2.0 * along)) return std::move(parts->second);
+    }
+  }
+  // One concavity (an edge of one object continuing an edge of the other): the cut continues
+  // one of the two edges that meet there, whichever leaves the more convex parts.
+  std::optional<std::vector<cv::Mat>> best;
+  double best_score = 0.0;
+  for (int side : {-1, 1}) {
+    const cv::Point2d d = corner - at(deepest + side * 5);
+    const double length = cv::norm(d);
+    if (length <= 0.5) continue;
+    if (auto parts = try_cut(corner - 1.0 * d / length, corner + diameter * d / length); parts && parts->first > best_score) {
+      best_score = parts->first;
+      best = std::move(parts->second);
     }
   }
   return best;

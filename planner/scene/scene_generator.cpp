@@ -60,6 +60,11 @@ constexpr int kPlacementAttemptsPerObject = 100'000;
 // that no vertex is nearly collinear with its neighbours (it would be merged away) and shapes
 // are not slivers.
 constexpr double kMinAngularGapFraction = 0.35;
+// Every vertex turns the outline by at least this much, and no edge is shorter than this
+// (metres): a vertex within half a millimetre of its neighbours' chord is no corner to
+// anything that looks at it.
+constexpr double kMinCornerTurn = 15.0 * std::numbers::pi / 180.0;
+constexpr double kMinEdge = 0.005;
 // Vertex radii vary by up to this fraction: irregular shapes, mostly still convex.
 constexpr double kRadiusJitter = 0.25;
 
@@ -122,6 +127,19 @@ std::vector<Vec2> draw_star(Random& random, int sides) {
   return points;
 }
 
+// Whether every vertex is a corner a camera can see: the outline turns there by at least
+// kMinCornerTurn, and every edge is at least kMinEdge long. The angular gap alone does not
+// ensure it: radius jitter can flatten a vertex to a few degrees.
+bool distinct_corners(const ConvexPolygon& polygon) {
+  const auto& v = polygon.vertices();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2 a = v[(i + v.size() - 1) % v.size()], b = v[i], c = v[(i + 1) % v.size()];
+    if (norm(c - b) < kMinEdge) return false;
+    if (std::abs(std::atan2(cross(b - a, c - b), dot(b - a, c - b))) < kMinCornerTurn) return false;
+  }
+  return true;
+}
+
 double circumradius(const ConvexPolygon& polygon) {
   double radius = 0.0;
   for (const Vec2 v : polygon.vertices()) radius = std::max(radius, norm(v - polygon.centroid()));
@@ -144,7 +162,7 @@ std::optional<ConvexPolygon> draw_shape(Random& random, int sides, double width,
     }
     ConvexPolygon shape = ConvexPolygon::from_points(scaled);
     if (static_cast<int>(shape.size()) != sides) return std::nullopt;
-    if (circumradius(shape) > p.max_radius) return std::nullopt;
+    if (circumradius(shape) > p.max_radius || !distinct_corners(shape)) return std::nullopt;
     // The grid moves the width by up to a micrometre: keep the range exact.
     const double snapped_width = minimum_width(shape).width;
     if (snapped_width < p.min_grasp_width || snapped_width > p.max_grasp_width) return std::nullopt;

@@ -30,34 +30,15 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 // Perceived and true objects are paired by centroid within this distance (metres).
 constexpr double kMatchRadius = 0.010;
 
-// A vertex that turns the outline by less than this, or an edge shorter than this, is below
-// what about 1 mm per pixel resolves: such a vertex lies within about half a millimetre of the
-// chord of its neighbours. The generator makes some (its radius jitter can flatten a vertex).
-constexpr double kResolvableTurn = 15.0 * kDegree;
-constexpr double kResolvableEdge = 0.005;
-
-bool resolvable(const ConvexPolygon& polygon) {
-  const auto& v = polygon.vertices();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const Vec2 a = v[(i + v.size() - 1) % v.size()], b = v[i], c = v[(i + 1) % v.size()];
-    if (planner::norm(c - b) < kResolvableEdge) return false;
-    if (std::abs(std::atan2(planner::cross(b - a, c - b), planner::dot(b - a, c - b))) < kResolvableTurn) return false;
-  }
-  return true;
-}
-
 struct Errors {
   std::vector<double> centroid, width;
   int vertex_right = 0, objects = 0;
-  int resolvable_right = 0, resolvable_objects = 0;
 
   void add(const Errors& o) {
     centroid.insert(centroid.end(), o.centroid.begin(), o.centroid.end());
     width.insert(width.end(), o.width.begin(), o.width.end());
     vertex_right += o.vertex_right;
     objects += o.objects;
-    resolvable_right += o.resolvable_right;
-    resolvable_objects += o.resolvable_objects;
   }
 };
 
@@ -96,8 +77,6 @@ void print(const char* title, const Errors& e) {
               over_bar(e.centroid), over_bar(e.width));
   std::printf("  vertex count right: %d of %d (%.1f %%)\n", e.vertex_right, e.objects,
               100.0 * e.vertex_right / std::max(1, e.objects));
-  std::printf("  vertex count right where every vertex turns >= 15 deg and every edge >= 5 mm: %d of %d (%.1f %%)\n",
-              e.resolvable_right, e.resolvable_objects, 100.0 * e.resolvable_right / std::max(1, e.resolvable_objects));
 }
 
 // Pairs every true object with the perceived one whose centroid is nearest (within
@@ -126,13 +105,8 @@ Errors compare(const Scene& truth, const std::vector<PerceivedObject>& found, co
     const ConvexPolygon polygon = ConvexPolygon::from_points(seen.polygon);
     errors.centroid.push_back(best_distance);
     errors.width.push_back(std::abs(planner::minimum_width(polygon).width - planner::minimum_width(object.polygon).width));
-    const bool count_right = seen.polygon.size() == object.polygon.size();
-    errors.vertex_right += count_right ? 1 : 0;
+    errors.vertex_right += seen.polygon.size() == object.polygon.size() ? 1 : 0;
     ++errors.objects;
-    if (resolvable(object.polygon)) {
-      errors.resolvable_right += count_right ? 1 : 0;
-      ++errors.resolvable_objects;
-    }
     EXPECT_GE(seen.polygon.size(), 3U);
     EXPECT_LE(seen.polygon.size(), 8U);
     EXPECT_GT(seen.confidence, 0.0);
@@ -188,8 +162,7 @@ TEST(PerceptionAccuracy, TwentyRendered34ObjectScenes) {
   }
   print("20 rendered scenes of 34 objects", all);
   EXPECT_EQ(all.objects, 34 * kScenes);
-  EXPECT_GE(all.resolvable_right, static_cast<int>(0.9 * all.resolvable_objects));
-  EXPECT_GE(all.vertex_right, static_cast<int>(0.75 * all.objects));
+  EXPECT_GE(all.vertex_right, static_cast<int>(0.9 * all.objects));
 }
 
 TEST(PerceptionAccuracy, DepthGivesHeights) {
@@ -225,12 +198,13 @@ TEST(PerceptionAccuracy, DepthGivesHeights) {
 }
 
 // Where two objects touch, the edge between them is found less well than an edge against the
-// table (no table colour on its far side; the split cuts a pixel or two away): separated they
-// must be, and accurate at the median, but their worst case is weaker than the bar.
+// table (no table colour on its far side; the split cuts a pixel or two away), and a taller
+// object's top can hide the far side of a shorter one it touches: separated they must be, and
+// accurate at the median, but their worst case is weaker than the bar.
 void expect_touching_geometry(const Errors& e) {
   EXPECT_LT(quantile(e.centroid, 0.5), 0.001);
   EXPECT_LT(quantile(e.width, 0.5), 0.001);
-  EXPECT_LT(quantile(e.centroid, 1.0), 0.010);
+  EXPECT_LT(quantile(e.centroid, 1.0), 0.008);
 }
 
 // Slides object `moving` toward `fixed` until they touch, when nothing else is in the way.

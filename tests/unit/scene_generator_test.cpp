@@ -65,8 +65,8 @@ TEST(SceneGenerator, SeedOneIsPinned) {
   EXPECT_TRUE(on_micrometre_grid(first.x) && on_micrometre_grid(last.y));
   // Recorded from this implementation; update deliberately, with the scenes that depend on it.
   EXPECT_EQ(scene.objects.front().polygon.size(), 5u);
-  EXPECT_EQ(first.x, 0.454246);
-  EXPECT_EQ(last.y, 0.265169);
+  EXPECT_EQ(first.x, 0.448117);
+  EXPECT_EQ(last.y, 0.241264);
 }
 
 TEST(SceneGenerator, ObjectsCountIdsAndHeights) {
@@ -94,6 +94,15 @@ TEST(SceneGenerator, ShapesFollowTheProtocol) {
       EXPECT_LE(circumradius(polygon), params.max_radius + 1e-9) << object.id << " seed " << seed;
       for (const Vec2 v : polygon.vertices()) {
         EXPECT_TRUE(on_micrometre_grid(v.x) && on_micrometre_grid(v.y));
+      }
+      // Every vertex is a visible corner: it turns by at least 15 degrees, and no edge is
+      // shorter than 5 mm.
+      const auto& v = polygon.vertices();
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const Vec2 a = v[(i + v.size() - 1) % v.size()], b = v[i], c = v[(i + 1) % v.size()];
+        EXPECT_GE(norm(c - b), 0.005 - 1e-9) << object.id << " seed " << seed;
+        EXPECT_GE(std::abs(std::atan2(cross(b - a, c - b), dot(b - a, c - b))), 15.0 * std::numbers::pi / 180.0 - 1e-9)
+            << object.id << " seed " << seed;
       }
     }
   }
