@@ -573,9 +573,7 @@ components:
         Malformed or truncated JSON (the body, or an image request's JSON part), nesting deeper
         than 32 levels, a body that is not a JSON object (`type` .../malformed-json); an image
         or depth part that will not be decoded: not PNG or JPEG, truncated, corrupt, of zero
-        size, over the image limits (`--max-image-side`, `--max-image-pixels`, read from the
-        header before decoding), a depth image that is not a 16-bit single-channel PNG (`type`
-        .../invalid-image, the pointer `/image` or `/depth`); a body that cannot be read as
+        size (`type` .../invalid-image, the pointer `/image` or `/depth`); a body that cannot be read as
         HTTP/1.1, or multipart/form-data without a boundary or with broken framing (`type`
         .../bad-request).
       headers:
@@ -594,7 +592,7 @@ components:
             request_id: 3f2a9c1e5b7d4a60
             errors:
               - pointer: /image
-                message: image is 100000x100000, over the limit of 8192 pixels a side and 16777216 pixels in all
+                message: PNG cannot be decoded (truncated or corrupt)
     BadRequest:
       description: |
         Not readable as HTTP/1.1: a broken request line or headers, a truncated body or broken
@@ -633,7 +631,10 @@ components:
         Body over the limit (default 8 MiB, `--max-body-bytes`; an image or multipart body 32
         MiB, `--max-image-bytes`; an image request's JSON part 8 MiB, pointer `/request`),
         counted after decoding its `Content-Encoding`, on any route, or a multipart body of more
-        than 8 parts (`type` .../payload-too-large). The answer carries `Connection: close`.
+        than 8 parts; or an image whose dimensions, read from its header before anything is
+        decoded, are over the image limits (`--max-image-side`, `--max-image-pixels`; pointer
+        `/image` or `/depth`) (`type` .../payload-too-large). A body refused for its size is
+        answered with `Connection: close`.
       headers:
         X-Request-ID:
           $ref: '#/components/headers/RequestId'
@@ -664,7 +665,7 @@ components:
         `/request` or the unknown part's name), and a decoded image that cannot be used:
         markers not found and no calibration given (`/calibration`), a calibration that does
         not map the table in front of the camera (`/calibration`), a depth image of another
-        size than the colour image (`/depth`).
+        size than the colour image or not a 16-bit single-channel PNG (`/depth`).
       headers:
         X-Request-ID:
           $ref: '#/components/headers/RequestId'

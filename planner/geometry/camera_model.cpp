@@ -23,8 +23,9 @@ Matrix3 multiply(const Matrix3& a, const Matrix3& b) {
   Matrix3 out{};
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(r * 3 + c)] += a[static_cast<std::size_t>(r * 3 + k)] *
-                                                                               b[static_cast<std::size_t>(k * 3 + c)];
+      for (int k = 0; k < 3; ++k)
+        out[static_cast<std::size_t>(r * 3 + c)] +=
+            a[static_cast<std::size_t>(r * 3 + k)] * b[static_cast<std::size_t>(k * 3 + c)];
   return out;
 }
 

@@ -4,13 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
-#include <string>
-
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <string>
 
 #include "pushmog/planner/perception.hpp"
 
@@ -29,19 +28,29 @@ constexpr double kRansacThresholdPx = 3.0;
 
 const std::map<std::string, cv::aruco::PREDEFINED_DICTIONARY_NAME>& dictionaries() {
   static const std::map<std::string, cv::aruco::PREDEFINED_DICTIONARY_NAME> names{
-      {"4X4_50", cv::aruco::DICT_4X4_50},     {"4X4_100", cv::aruco::DICT_4X4_100},
-      {"4X4_250", cv::aruco::DICT_4X4_250},   {"4X4_1000", cv::aruco::DICT_4X4_1000},
-      {"5X5_50", cv::aruco::DICT_5X5_50},     {"5X5_100", cv::aruco::DICT_5X5_100},
-      {"5X5_250", cv::aruco::DICT_5X5_250},   {"5X5_1000", cv::aruco::DICT_5X5_1000},
-      {"6X6_50", cv::aruco::DICT_6X6_50},     {"6X6_100", cv::aruco::DICT_6X6_100},
-      {"6X6_250", cv::aruco::DICT_6X6_250},   {"6X6_1000", cv::aruco::DICT_6X6_1000},
-      {"7X7_50", cv::aruco::DICT_7X7_50},     {"7X7_100", cv::aruco::DICT_7X7_100},
-      {"7X7_250", cv::aruco::DICT_7X7_250},   {"7X7_1000", cv::aruco::DICT_7X7_1000},
+      {"4X4_50", cv::aruco::DICT_4X4_50},
+      {"4X4_100", cv::aruco::DICT_4X4_100},
+      {"4X4_250", cv::aruco::DICT_4X4_250},
+      {"4X4_1000", cv::aruco::DICT_4X4_1000},
+      {"5X5_50", cv::aruco::DICT_5X5_50},
+      {"5X5_100", cv::aruco::DICT_5X5_100},
+      {"5X5_250", cv::aruco::DICT_5X5_250},
+      {"5X5_1000", cv::aruco::DICT_5X5_1000},
+      {"6X6_50", cv::aruco::DICT_6X6_50},
+      {"6X6_100", cv::aruco::DICT_6X6_100},
+      {"6X6_250", cv::aruco::DICT_6X6_250},
+      {"6X6_1000", cv::aruco::DICT_6X6_1000},
+      {"7X7_50", cv::aruco::DICT_7X7_50},
+      {"7X7_100", cv::aruco::DICT_7X7_100},
+      {"7X7_250", cv::aruco::DICT_7X7_250},
+      {"7X7_1000", cv::aruco::DICT_7X7_1000},
       {"ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
   return names;
 }
 
-[[noreturn]] void fail(const std::string& message) { throw PerceptionError("calibration", message); }
+[[noreturn]] void fail(const std::string& message) {
+  throw PerceptionError("calibration", PerceptionError::Reason::unusable, message);
+}
 
 std::string join_ids(const std::vector<int>& ids) {
   std::string text;
@@ -99,7 +108,8 @@ planner::CameraModel camera_for(const Matrix3& table_to_image, const planner::In
   }
 }
 
-Calibration from_markers(const ColourImage& image, const CalibrationInput& input, const planner::Intrinsics& intrinsics) {
+Calibration from_markers(const ColourImage& image, const CalibrationInput& input,
+                         const planner::Intrinsics& intrinsics) {
   const MarkerLayout& layout = input.markers;
   const cv::Ptr<cv::aruco::Dictionary> dictionary = dictionary_named(layout.dictionary);
   check_layout(layout, dictionary);
@@ -179,9 +189,12 @@ MarkerLayout default_marker_layout(const planner::Workspace& workspace) {
   return layout;
 }
 
+MarkerLayout default_marker_layout() { return default_marker_layout(planner::Workspace{}); }
+
 Calibration calibrate(const ColourImage& image, const CalibrationInput& input) {
   if (image.width <= 0 || image.height <= 0) fail("the image is empty");
-  const planner::Intrinsics intrinsics = input.intrinsics.value_or(planner::nominal_intrinsics(image.width, image.height));
+  const planner::Intrinsics intrinsics =
+      input.intrinsics.value_or(planner::nominal_intrinsics(image.width, image.height));
   if (input.table_pose) {
     if (!input.intrinsics) fail("table_pose needs intrinsics");
     Calibration calibration;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 namespace pushmog::perception {
@@ -197,7 +196,8 @@ std::optional<Outline> fit_outline(const std::vector<cv::Point>& contour, const 
   for (std::size_t i = 0; i < vertices.size() && vertices.size() > 3;) {
     const std::size_t m = vertices.size();
     const std::size_t next = (i + 1) % m;
-    if (!refined[i] && refined[(i + m - 1) % m] && refined[next] && cv::norm(vertices[next] - vertices[i]) < kShortEdge) {
+    if (!refined[i] && refined[(i + m - 1) % m] && refined[next] &&
+        cv::norm(vertices[next] - vertices[i]) < kShortEdge) {
       const auto corner = intersect(*lines[(i + m - 1) % m], *lines[next]);
       if (corner && cv::norm(*corner - 0.5 * (vertices[i] + vertices[next])) < kMaxTipExtension) {
         vertices[i] = *corner;

@@ -19,13 +19,12 @@ namespace pushmog::perception {
 // `open_edges[i]` says whether silhouette edge i (vertex i to i + 1) has table beyond it:
 // an edge against another object is where the two meet, not a footprint edge.
 std::optional<double> parallax_scale(std::span<const planner::Vec2> silhouette, const std::vector<bool>& open_edges,
-                                     std::span<const planner::Vec2> top,
-                      planner::Vec2 nadir);
+                                     std::span<const planner::Vec2> top, planner::Vec2 nadir);
 
 // The footprint: the silhouette intersected with itself scaled by 1/s about the nadir (both
 // contain the footprint; the silhouette's extra lies away from N, the scaled copy's toward it).
 // `silhouette` is convex, counter-clockwise.
-std::vector<planner::Vec2> footprint_from_silhouette(std::span<const planner::Vec2> silhouette,
-                                                     planner::Vec2 nadir, double scale);
+std::vector<planner::Vec2> footprint_from_silhouette(std::span<const planner::Vec2> silhouette, planner::Vec2 nadir,
+                                                     double scale);
 
 }  // namespace pushmog::perception

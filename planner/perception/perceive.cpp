@@ -4,10 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <string>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "outline_fit.hpp"
 #include "parallax.hpp"
@@ -59,7 +58,8 @@ Vec2 to_table(const planner::Matrix3& image_to_table, cv::Point2d p) {
 
 double signed_area(const std::vector<Vec2>& polygon) {
   double twice = 0.0;
-  for (std::size_t i = 0; i < polygon.size(); ++i) twice += planner::cross(polygon[i], polygon[(i + 1) % polygon.size()]);
+  for (std::size_t i = 0; i < polygon.size(); ++i)
+    twice += planner::cross(polygon[i], polygon[(i + 1) % polygon.size()]);
   return 0.5 * twice;
 }
 
@@ -166,8 +166,7 @@ TopFace top_face(const cv::Mat& region, const cv::Mat& image, const cv::Mat& tab
   }
   if (inside.empty()) return {region, false};
   const auto half = inside.begin() + static_cast<std::ptrdiff_t>(inside.size() / 2);
-  std::nth_element(inside.begin(), half, inside.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::nth_element(inside.begin(), half, inside.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   cv::Vec3f top_colour(0, 0, 0);
   for (auto it = half; it != inside.end(); ++it) top_colour += it->second;
   top_colour /= static_cast<float>(std::distance(half, inside.end()));
@@ -283,13 +282,15 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
                     const PerceptionOptions& options) {
   if (image.width <= 0 || image.height <= 0 ||
       image.bgr.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3) {
-    throw PerceptionError("image", "the image buffer does not match its dimensions");
+    throw PerceptionError("image", PerceptionError::Reason::unusable, "the image buffer does not match its dimensions");
   }
-  if (depth != nullptr && (depth->width != image.width || depth->height != image.height ||
-                           depth->depth.size() != static_cast<std::size_t>(depth->width) * static_cast<std::size_t>(depth->height))) {
-    throw PerceptionError("depth", "depth is " + std::to_string(depth->width) + "x" + std::to_string(depth->height) +
-                                       " but the colour image is " + std::to_string(image.width) + "x" +
-                                       std::to_string(image.height) + ": they must be aligned, pixel for pixel");
+  if (depth != nullptr &&
+      (depth->width != image.width || depth->height != image.height ||
+       depth->depth.size() != static_cast<std::size_t>(depth->width) * static_cast<std::size_t>(depth->height))) {
+    throw PerceptionError("depth", PerceptionError::Reason::unusable,
+                          "depth is " + std::to_string(depth->width) + "x" + std::to_string(depth->height) +
+                              " but the colour image is " + std::to_string(image.width) + "x" +
+                              std::to_string(image.height) + ": they must be aligned, pixel for pixel");
   }
   Perception result;
   result.calibration = calibration;
@@ -301,13 +302,15 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
   for (const Vec2 corner : {lo, Vec2{hi.x, lo.y}, hi, Vec2{lo.x, hi.y}}) {
     const auto p = planner::apply_homography(table_to_image, corner);
     if (!p || !std::isfinite(p->x) || !std::isfinite(p->y)) {
-      throw PerceptionError("calibration", "the workspace does not project into the image through this calibration");
+      throw PerceptionError("calibration", PerceptionError::Reason::unusable,
+                            "the workspace does not project into the image through this calibration");
     }
     corners.emplace_back(p->x, p->y);
   }
   const cv::Rect bounds = cv::boundingRect(std::vector<cv::Point2f>(corners.begin(), corners.end()));
   const cv::Rect roi = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, image.width, image.height);
-  if (roi.area() == 0) throw PerceptionError("calibration", "the workspace lies outside the image");
+  if (roi.area() == 0)
+    throw PerceptionError("calibration", PerceptionError::Reason::unusable, "the workspace lies outside the image");
 
   const cv::Mat colour = wrap(image)(roi);
   cv::Mat region = cv::Mat::zeros(roi.size(), CV_8U);
@@ -351,7 +354,7 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
                                   stats.at<int>(label, cv::CC_STAT_TOP) - kCropMargin,
                                   stats.at<int>(label, cv::CC_STAT_WIDTH) + 2 * kCropMargin,
                                   stats.at<int>(label, cv::CC_STAT_HEIGHT) + 2 * kCropMargin) &
-                          cv::Rect(0, 0, roi.width, roi.height);
+                         cv::Rect(0, 0, roi.width, roi.height);
     const cv::Mat blob = labels(box) == label;
     const cv::Mat blob_heights = heights.empty() ? cv::Mat() : heights(box);
     for (const cv::Mat& part : split_region(blob, colour(box), min_pixels)) {
@@ -386,7 +389,8 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
         std::vector<cv::Point> top_contour = outer_contour(top.mask);
         for (cv::Point& p : top_contour) p += offset;
         if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices, kTopReach)) {
-          for (const cv::Point2d& p : top_outline->vertices) top_polygon.push_back(to_table(calibration.image_to_table, p));
+          for (const cv::Point2d& p : top_outline->vertices)
+            top_polygon.push_back(to_table(calibration.image_to_table, p));
           top_polygon = counter_clockwise(std::move(top_polygon));
         }
       }
@@ -405,7 +409,8 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
         object.height_source = PerceivedObject::HeightSource::assumed;
         const double gap = nadir_gap(silhouette, nadir);
         if (!top_polygon.empty() && gap > 0.0) {
-          const std::vector<bool> open = open_edges(silhouette, foreground, table_to_image, roi, 3.0 * metres_per_pixel);
+          const std::vector<bool> open =
+              open_edges(silhouette, foreground, table_to_image, roi, 3.0 * metres_per_pixel);
           if (const auto measured = parallax_scale(silhouette, open, top_polygon, nadir)) {
             const double measured_sigma = kWallEdgeSigmaPx * metres_per_pixel / gap;
             const double w_measured = 1.0 / (measured_sigma * measured_sigma);
@@ -430,19 +435,23 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
 
       // Confidence: the edges' contrast and how straight they are; an object cut by the
       // region's edge is only partly seen.
-      double confidence = std::clamp(outline->contrast / 40.0, 0.0, 1.0) * (1.0 - std::min(1.0, outline->residual_px / 1.5));
+      double confidence =
+          std::clamp(outline->contrast / 40.0, 0.0, 1.0) * (1.0 - std::min(1.0, outline->residual_px / 1.5));
       const cv::Mat touching = part & ~inner_region(box);
       if (cv::countNonZero(touching) > 0) confidence = std::min(confidence, 0.3);
       object.confidence = confidence;
 
       std::vector<cv::Point> simplified;
       cv::approxPolyDP(contour, simplified, 1.0, true);
-      for (const cv::Point& p : simplified) object.contour_px.push_back({static_cast<double>(p.x), static_cast<double>(p.y)});
+      for (const cv::Point& p : simplified)
+        object.contour_px.push_back({static_cast<double>(p.x), static_cast<double>(p.y)});
       const cv::Moments m = cv::moments(contour);
-      const cv::Point2d image_centroid = m.m00 > 0 ? cv::Point2d(m.m10 / m.m00, m.m01 / m.m00) : cv::Point2d(contour[0]);
+      const cv::Point2d image_centroid =
+          m.m00 > 0 ? cv::Point2d(m.m10 / m.m00, m.m01 / m.m00) : cv::Point2d(contour[0]);
       found.push_back({std::move(object), image_centroid});
       if (found.size() > options.max_objects) {
-        throw PerceptionError("image", "more than " + std::to_string(options.max_objects) + " objects found");
+        throw PerceptionError("image", PerceptionError::Reason::unusable,
+                              "more than " + std::to_string(options.max_objects) + " objects found");
       }
     }
   }

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
-
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 namespace pushmog::perception {
 namespace {
@@ -162,7 +161,8 @@ std::optional<std::vector<cv::Mat>> split_by_shape(const cv::Mat& region, int mi
     const cv::Point2d d = corner - at(deepest + side * 5);
     const double length = cv::norm(d);
     if (length <= 0.5) continue;
-    if (auto parts = try_cut(corner - 1.0 * d / length, corner + diameter * d / length); parts && parts->first > best_score) {
+    if (auto parts = try_cut(corner - 1.0 * d / length, corner + diameter * d / length);
+        parts && parts->first > best_score) {
       best_score = parts->first;
       best = std::move(parts->second);
     }

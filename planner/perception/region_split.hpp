@@ -3,9 +3,8 @@
 // so a concave outline holds more than one.
 #pragma once
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace pushmog::perception {
 

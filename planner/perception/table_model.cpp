@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <vector>
-
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace pushmog::perception {
 namespace {
@@ -38,7 +37,8 @@ struct Field {
     cv::Vec3f out;
     for (int c = 0; c < 3; ++c) {
       double v = 0.0;
-      for (int k = 0; k < kTerms; ++k) v += coefficients[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] * b[static_cast<std::size_t>(k)];
+      for (int k = 0; k < kTerms; ++k)
+        v += coefficients[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] * b[static_cast<std::size_t>(k)];
       out[c] = static_cast<float>(v);
     }
     return out;
@@ -55,7 +55,8 @@ bool fit(const std::vector<Sample>& samples, const std::vector<bool>& inlier, Fi
     const Basis b = basis(samples[i].x, samples[i].y);
     for (int r = 0; r < kTerms; ++r) {
       for (int c = 0; c < kTerms; ++c) normal(r, c) += b[static_cast<std::size_t>(r)] * b[static_cast<std::size_t>(c)];
-      for (int ch = 0; ch < 3; ++ch) rhs[static_cast<std::size_t>(ch)](r) += b[static_cast<std::size_t>(r)] * samples[i].colour[ch];
+      for (int ch = 0; ch < 3; ++ch)
+        rhs[static_cast<std::size_t>(ch)](r) += b[static_cast<std::size_t>(r)] * samples[i].colour[ch];
     }
     ++used;
   }
@@ -63,7 +64,8 @@ bool fit(const std::vector<Sample>& samples, const std::vector<bool>& inlier, Fi
   for (int ch = 0; ch < 3; ++ch) {
     cv::Matx<double, kTerms, 1> solution;
     if (!cv::solve(normal, rhs[static_cast<std::size_t>(ch)], solution, cv::DECOMP_SVD)) return false;
-    for (int k = 0; k < kTerms; ++k) field.coefficients[static_cast<std::size_t>(ch)][static_cast<std::size_t>(k)] = solution(k);
+    for (int k = 0; k < kTerms; ++k)
+      field.coefficients[static_cast<std::size_t>(ch)][static_cast<std::size_t>(k)] = solution(k);
   }
   return true;
 }

@@ -8,8 +8,8 @@
 namespace pushmog::perception {
 
 struct TableModel {
-  cv::Mat colour;           // CV_32FC3: the table's colour at every pixel of the region
-  double noise_sigma = 0.0; // grey levels: the spread of table pixels about the field
+  cv::Mat colour;            // CV_32FC3: the table's colour at every pixel of the region
+  double noise_sigma = 0.0;  // grey levels: the spread of table pixels about the field
 };
 
 // `image` is CV_8UC3, `region` CV_8U (non-zero: the table region to model).

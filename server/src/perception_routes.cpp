@@ -25,17 +25,6 @@ std::span<const std::uint8_t> bytes_of(const std::string& text) {
   return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
 }
 
-// Decoding failures are the client's bytes, not an image that cannot be used: a 400, where
-// perception's later findings are 422.
-template <typename Decode>
-auto decoded(Decode&& decode) {
-  try {
-    return decode();
-  } catch (const perception::PerceptionError& unreadable) {
-    throw ImageUnreadable(unreadable.part(), unreadable.what());
-  }
-}
-
 struct Perceived {
   api::PerceivedScene scene;
   nlohmann::ordered_json answer;
@@ -50,12 +39,9 @@ Perceived perceive(const ImageParts& parts, const ImageLimitsConfig& limits, Rec
   const Deadline deadline(request.scene.deadline, received);
   deadline.check();
   const Clock::time_point start = Clock::now();
-  const perception::ColourImage image =
-      decoded([&] { return perception::decode_colour_image(bytes_of(parts.image), limits.decoded); });
+  const perception::ColourImage image = perception::decode_colour_image(bytes_of(parts.image), limits.decoded);
   std::optional<perception::DepthImage> depth;
-  if (parts.depth) {
-    depth = decoded([&] { return perception::decode_depth_image(bytes_of(*parts.depth), limits.decoded); });
-  }
+  if (parts.depth) depth = perception::decode_depth_image(bytes_of(*parts.depth), limits.decoded);
   perception::Perception seen =
       perception::perceive(image, depth ? &*depth : nullptr, request.calibration, request.options);
   api::PerceivedScene scene = api::perceived_scene(request, std::move(seen), limits.request);

@@ -1,7 +1,6 @@
 // The image routes as functions from the parts of an image request to an answer body,
 // independent of HTTP, like the planning routes: POST /v1/perceive, and POST /v1/plan with an
-// image. They throw what the planning routes throw, and ImageUnreadable and perception's
-// PerceptionError besides.
+// image. They throw what the planning routes throw, and perception's PerceptionError besides.
 #pragma once
 
 #include <string>

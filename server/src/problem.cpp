@@ -69,6 +69,24 @@ Problem scene_problem(const planner::InvalidScene& invalid) {
   return invalid_request(std::move(errors), 0);
 }
 
+// Bytes that are no image are the client's malformed content (400), an image over the limits
+// is too large (413), and an image perception cannot use is unprocessable (422); each named by
+// the part to blame.
+Problem image_problem(const perception::PerceptionError& image) {
+  const std::string what = image.part() == "depth" ? "the depth image" : "the image";
+  std::vector<api::FieldError> errors{{"/" + image.part(), image.what()}};
+  switch (image.reason()) {
+    case perception::PerceptionError::Reason::unreadable:
+      return make_problem(ProblemKind::invalid_image, what + " cannot be decoded", std::move(errors));
+    case perception::PerceptionError::Reason::too_large:
+      return make_problem(ProblemKind::payload_too_large, what + " is larger than this service takes",
+                          std::move(errors));
+    case perception::PerceptionError::Reason::unusable:
+      break;
+  }
+  return invalid_request(std::move(errors), 0);
+}
+
 Problem internal_problem(std::string log_detail) {
   Problem problem = make_problem(ProblemKind::internal, "the server failed to answer; the log has the details");
   problem.log_detail = std::move(log_detail);
@@ -94,12 +112,8 @@ Problem problem_from_exception(std::exception_ptr error) {
     return invalid_request(invalid.errors(), invalid.omitted());
   } catch (const api::RequestError& malformed) {  // malformed, too deep, not an object
     return make_problem(ProblemKind::malformed_json, malformed.what(), {{"", malformed.what()}});
-  } catch (const ImageUnreadable& unreadable) {
-    const std::string what = unreadable.part() == "depth" ? "the depth image" : "the image";
-    return make_problem(ProblemKind::invalid_image, what + " cannot be decoded",
-                        {{"/" + unreadable.part(), unreadable.what()}});
-  } catch (const perception::PerceptionError& unusable) {
-    return invalid_request({{"/" + unusable.part(), unusable.what()}}, 0);
+  } catch (const perception::PerceptionError& image) {
+    return image_problem(image);
   } catch (const planner::PlanningInterrupted&) {  // the only interrupt the server sets is the deadline
     return make_problem(ProblemKind::deadline_exceeded, std::string(kDeadlineDetail));
   } catch (const DeadlineExceeded&) {

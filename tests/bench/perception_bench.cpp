@@ -38,14 +38,16 @@ const Fixture& fixture() {
 
 void BM_PerceiveWithMarkers(benchmark::State& state) {
   const Fixture& f = fixture();
-  for (auto _ : state) benchmark::DoNotOptimize(perception::perceive(f.rendering.colour, nullptr, f.calibration, f.options));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(perception::perceive(f.rendering.colour, nullptr, f.calibration, f.options));
 }
 BENCHMARK(BM_PerceiveWithMarkers)->Unit(benchmark::kMillisecond);
 
 void BM_PerceiveCalibrated(benchmark::State& state) {
   const Fixture& f = fixture();
   const perception::Calibration calibration = perception::calibrate(f.rendering.colour, f.calibration);
-  for (auto _ : state) benchmark::DoNotOptimize(perception::perceive(f.rendering.colour, nullptr, calibration, f.options));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(perception::perceive(f.rendering.colour, nullptr, calibration, f.options));
 }
 BENCHMARK(BM_PerceiveCalibrated)->Unit(benchmark::kMillisecond);
 

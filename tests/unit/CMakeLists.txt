@@ -31,3 +31,5 @@ target_include_directories(scene_renderer_test SYSTEM PRIVATE ${OpenCV_INCLUDE_D
 target_link_libraries(scene_renderer_test PRIVATE pushmog_sim_camera opencv_core opencv_imgproc opencv_aruco)
 pushmog_unit_test(perception_request_test perception_request_test.cpp)
 target_link_libraries(perception_request_test PRIVATE pushmog_api)
+pushmog_unit_test(perception_input_test perception_input_test.cpp)
+target_link_libraries(perception_input_test PRIVATE pushmog_perception pushmog_sim_camera)

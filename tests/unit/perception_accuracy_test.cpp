@@ -89,7 +89,8 @@ Errors compare(const Scene& truth, const std::vector<PerceivedObject>& found, co
     double best_distance = kMatchRadius;
     for (std::size_t i = 0; i < found.size(); ++i) {
       if (used[i]) continue;
-      const double d = planner::norm(ConvexPolygon::from_points(found[i].polygon).centroid() - object.polygon.centroid());
+      const double d =
+          planner::norm(ConvexPolygon::from_points(found[i].polygon).centroid() - object.polygon.centroid());
       if (d < best_distance) {
         best_distance = d;
         best = static_cast<std::ptrdiff_t>(i);
@@ -104,7 +105,8 @@ Errors compare(const Scene& truth, const std::vector<PerceivedObject>& found, co
     const PerceivedObject& seen = found[static_cast<std::size_t>(best)];
     const ConvexPolygon polygon = ConvexPolygon::from_points(seen.polygon);
     errors.centroid.push_back(best_distance);
-    errors.width.push_back(std::abs(planner::minimum_width(polygon).width - planner::minimum_width(object.polygon).width));
+    errors.width.push_back(
+        std::abs(planner::minimum_width(polygon).width - planner::minimum_width(object.polygon).width));
     errors.vertex_right += seen.polygon.size() == object.polygon.size() ? 1 : 0;
     ++errors.objects;
     EXPECT_GE(seen.polygon.size(), 3U);
@@ -121,7 +123,6 @@ Errors compare(const Scene& truth, const std::vector<PerceivedObject>& found, co
   }
   return errors;
 }
-
 
 // A camera about 1 mm per pixel over the table, tilted a few degrees in a random direction.
 sim::RenderSettings camera_settings(std::uint64_t seed) {
@@ -182,9 +183,10 @@ TEST(PerceptionAccuracy, DepthGivesHeights) {
     for (const PerceivedObject& object : seen.objects) {
       EXPECT_EQ(object.height_source, PerceivedObject::HeightSource::depth);
       const Vec2 c = ConvexPolygon::from_points(object.polygon).centroid();
-      const auto truth = std::min_element(scene.objects.begin(), scene.objects.end(), [&](const auto& a, const auto& b) {
-        return planner::norm(a.polygon.centroid() - c) < planner::norm(b.polygon.centroid() - c);
-      });
+      const auto truth =
+          std::min_element(scene.objects.begin(), scene.objects.end(), [&](const auto& a, const auto& b) {
+            return planner::norm(a.polygon.centroid() - c) < planner::norm(b.polygon.centroid() - c);
+          });
       height_errors.push_back(std::abs(object.height - truth->height));
     }
   }

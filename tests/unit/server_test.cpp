@@ -677,7 +677,7 @@ TEST(ImageErrors, EachBadImageIsNamedWithItsStatus) {
          "/v1/perceive", 422, "invalid-request", "/depth");
   expect("8-bit depth",
          post_parts(client, "/v1/perceive", {part("image", kScenePng, "image/png"), part("depth", grey, "image/png")}),
-         "/v1/perceive", 400, "invalid-image", "/depth");
+         "/v1/perceive", 422, "invalid-request", "/depth");
   expect("unknown part",
          post_parts(client, "/v1/plan", {part("image", grey, "image/png"), part("colour", "red", "text/plain")}),
          "/v1/plan", 422, "invalid-request", "/colour");
@@ -712,8 +712,8 @@ TEST(ImageErrors, TheImageLimitsComeFromTheConfig) {
   expect_problem(large, 413, "payload-too-large", "/v1/perceive");
   ASSERT_TRUE(large);
   EXPECT_EQ(large->get_header_value("Connection"), "close");
-  const Json wide = expect_problem(post(client, "/v1/perceive", grey_png(641, 10), "image/png"), 400,
-                                   "invalid-image", "/v1/perceive");
+  const Json wide = expect_problem(post(client, "/v1/perceive", grey_png(641, 10), "image/png"), 413,
+                                   "payload-too-large", "/v1/perceive");
   EXPECT_EQ(pointers(wide).at(0).first, "/image");
   EXPECT_NE(pointers(wide).at(0).second.find("641x10"), std::string::npos) << wide.dump();
   // The JSON body keeps its own, smaller limit.
@@ -1022,11 +1022,15 @@ TEST(ProblemMapping, ExceptionsMapToStatuses) {
   EXPECT_EQ(scene.status, 422);
   ASSERT_EQ(scene.errors.size(), 1u);
   EXPECT_EQ(scene.errors[0].pointer, "/objects/1/polygon");
-  const Problem unreadable = mapped(ImageUnreadable("depth", "depth must be a 16-bit single-channel PNG"));
+  using Reason = perception::PerceptionError::Reason;
+  const Problem unreadable = mapped(perception::PerceptionError("image", Reason::unreadable, "PNG is truncated"));
   EXPECT_EQ(unreadable.status, 400);
   EXPECT_EQ(unreadable.kind, ProblemKind::invalid_image);
-  EXPECT_EQ(unreadable.errors, (std::vector<api::FieldError>{{"/depth", "depth must be a 16-bit single-channel PNG"}}));
-  const Problem unusable = mapped(perception::PerceptionError("calibration", "markers 2 and 3 not found"));
+  EXPECT_EQ(unreadable.errors, (std::vector<api::FieldError>{{"/image", "PNG is truncated"}}));
+  const Problem too_large = mapped(perception::PerceptionError("image", Reason::too_large, "image is 100000x100000"));
+  EXPECT_EQ(too_large.status, 413);
+  EXPECT_EQ(too_large.errors, (std::vector<api::FieldError>{{"/image", "image is 100000x100000"}}));
+  const Problem unusable = mapped(perception::PerceptionError("calibration", Reason::unusable, "markers 2 and 3 not found"));
   EXPECT_EQ(unusable.status, 422);
   EXPECT_EQ(unusable.errors, (std::vector<api::FieldError>{{"/calibration", "markers 2 and 3 not found"}}));
 }

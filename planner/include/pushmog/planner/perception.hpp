@@ -32,27 +32,36 @@ struct DepthImage {
 };
 
 struct ImageLimits {
-  int max_side = 8192;                       // pixels, either dimension
-  std::int64_t max_pixels = 4096LL * 4096;   // width * height
+  int max_side = 8192;                      // pixels, either dimension
+  std::int64_t max_pixels = 4096LL * 4096;  // width * height
 };
 
 // What is wrong with an input: `part` names it ("image", "depth" or "calibration"), the
-// message says what is wrong in words a caller can act on.
+// reason says what kind of wrong (a service maps it to a status), the message says what is
+// wrong in words a caller can act on.
 class PerceptionError : public std::invalid_argument {
  public:
-  PerceptionError(std::string part, const std::string& message);
+  enum class Reason {
+    unreadable,  // not an image, empty, truncated, corrupt, zero size
+    too_large,   // dimensions over the ImageLimits
+    unusable,    // decoded, but not what perception needs (wrong depth format or size, no markers, ...)
+  };
+  PerceptionError(std::string part, Reason reason, const std::string& message);
   const std::string& part() const { return part_; }
+  Reason reason() const { return reason_; }
 
  private:
   std::string part_;
+  Reason reason_;
 };
 
 // PNG or JPEG bytes to a colour image (grey, alpha and 16-bit images are converted). The
 // dimensions are read from the file's header and checked against `limits` before anything is
-// decoded. Throws PerceptionError("image", ...) for an empty, unknown, truncated or oversized
-// image.
+// decoded. Throws PerceptionError("image", ...): unreadable for an empty, unknown, truncated or
+// corrupt image, too_large over the limits.
 ColourImage decode_colour_image(std::span<const std::uint8_t> bytes, const ImageLimits& limits = {});
-// A 16-bit single-channel PNG. Throws PerceptionError("depth", ...).
+// A 16-bit single-channel PNG. Throws PerceptionError("depth", ...): as above, and unusable
+// for a JPEG or a PNG of another format.
 DepthImage decode_depth_image(std::span<const std::uint8_t> bytes, const ImageLimits& limits = {});
 std::vector<std::uint8_t> encode_png(const ColourImage& image);
 std::vector<std::uint8_t> encode_png(const DepthImage& image);
@@ -72,7 +81,9 @@ struct MarkerLayout {
 };
 
 // Ids 0-3 just outside the corners of `workspace` (0 at min x min y, then counter-clockwise).
-MarkerLayout default_marker_layout(const planner::Workspace& workspace = {});
+MarkerLayout default_marker_layout(const planner::Workspace& workspace);
+// The same for the default workspace.
+MarkerLayout default_marker_layout();
 
 // How the image relates to the table. With neither a homography nor a pose, the markers are
 // found in the image. Intrinsics, when given, make the camera centre exact (it corrects the
@@ -81,7 +92,7 @@ struct CalibrationInput {
   MarkerLayout markers = default_marker_layout();
   std::optional<planner::Matrix3> image_to_table;  // a homography: pixels to table metres
   std::optional<planner::Intrinsics> intrinsics;
-  std::optional<planner::CameraPose> table_pose;   // with intrinsics: the whole camera
+  std::optional<planner::CameraPose> table_pose;  // with intrinsics: the whole camera
 };
 
 struct Calibration {
@@ -90,8 +101,8 @@ struct Calibration {
   planner::Matrix3 image_to_table{};
   planner::CameraModel camera;
   bool intrinsics_given = false;
-  std::vector<int> marker_ids;          // the markers found and used, ascending
-  double reprojection_error_px = 0.0;   // markers: RMS of their corners through the homography
+  std::vector<int> marker_ids;         // the markers found and used, ascending
+  double reprojection_error_px = 0.0;  // markers: RMS of their corners through the homography
 };
 
 // Throws PerceptionError("calibration", ...): markers missing (naming which), a homography or
@@ -99,21 +110,21 @@ struct Calibration {
 Calibration calibrate(const ColourImage& image, const CalibrationInput& input);
 
 struct PerceptionOptions {
-  planner::Workspace region;      // objects are looked for inside this table rectangle
-  double depth_scale = 0.001;     // metres per depth unit
-  double default_height = 0.03;   // reported when neither depth nor parallax measures it
-  double min_area = 1.5e-4;       // m^2: smaller regions are noise, not objects
+  planner::Workspace region;     // objects are looked for inside this table rectangle
+  double depth_scale = 0.001;    // metres per depth unit
+  double default_height = 0.03;  // reported when neither depth nor parallax measures it
+  double min_area = 1.5e-4;      // m^2: smaller regions are noise, not objects
   std::size_t max_objects = 1000;
 };
 
 struct PerceivedObject {
   enum class HeightSource { depth, parallax, assumed };
-  std::string id;                        // "p1", "p2", ... in image order
-  std::vector<planner::Vec2> polygon;    // footprint, convex, 3-8 vertices, counter-clockwise
+  std::string id;                      // "p1", "p2", ... in image order
+  std::vector<planner::Vec2> polygon;  // footprint, convex, 3-8 vertices, counter-clockwise
   double height = 0.0;
   HeightSource height_source = HeightSource::assumed;
-  double confidence = 0.0;               // 0-1: how well the polygon explains the pixels
-  std::vector<planner::Vec2> contour_px; // the outline found in the image, pixels
+  double confidence = 0.0;                // 0-1: how well the polygon explains the pixels
+  std::vector<planner::Vec2> contour_px;  // the outline found in the image, pixels
 };
 
 struct Perception {

@@ -45,19 +45,6 @@ class BodyNotAnObject : public api::RequestError {
   BodyNotAnObject() : api::RequestError("the body must be a JSON object") {}
 };
 
-// An image or depth part that will not be decoded: not PNG or JPEG, truncated, corrupt, of zero
-// size or over the image limits, or a depth image that is not a 16-bit PNG. `part` is
-// perception's name for it ("image" or "depth"). What perception throws later, for an image
-// that decoded but cannot be used, stays a perception::PerceptionError (422).
-class ImageUnreadable : public std::runtime_error {
- public:
-  ImageUnreadable(std::string part, const std::string& message) : std::runtime_error(message), part_(std::move(part)) {}
-  const std::string& part() const { return part_; }
-
- private:
-  std::string part_;
-};
-
 // The request's deadline_ms passed before its answer was ready.
 class DeadlineExceeded : public std::runtime_error {
  public:
@@ -69,9 +56,10 @@ Problem make_problem(ProblemKind kind, std::string detail, std::vector<api::Fiel
 Problem status_problem(int status, std::string detail);
 
 // Maps what a request's handling threw to its problem: the api's request errors to 400 and
-// 422, ImageUnreadable to 400, perception's, the planner's scene and argument errors to 422
-// (perception's named by the part: /image, /depth or /calibration), an interrupted plan or
-// DeadlineExceeded to 503, anything else to 500 (what() goes to log_detail only).
+// 422; perception's, named by the part (/image, /depth or /calibration), to 400 for bytes that
+// are no image, 413 for an image over the limits and 422 for one it cannot use; the planner's
+// scene and argument errors to 422; an interrupted plan or DeadlineExceeded to 503; anything
+// else to 500 (what() goes to log_detail only).
 Problem problem_from_exception(std::exception_ptr error);
 
 // The problem+json body. `instance` is the request's path, `request_id` its X-Request-ID.
