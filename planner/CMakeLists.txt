@@ -34,6 +34,7 @@ add_library(pushmog_perception STATIC
   perception/outline_fit.cpp
   perception/parallax.cpp
   perception/perceive.cpp
+  perception/mask_geometry.cpp
 )
 target_include_directories(pushmog_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(pushmog_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -3,10 +3,11 @@
 // allocation, and a truncated file is told apart from one that is not an image at all.
 #include <algorithm>
 #include <cstring>
+#include <string>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <string>
 
 #include "pushmog/planner/perception.hpp"
 

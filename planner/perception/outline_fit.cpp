@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+
 #include <opencv2/imgproc.hpp>
+
+#include "mask_geometry.hpp"
 
 namespace pushmog::perception {
 namespace {
@@ -108,13 +111,6 @@ std::vector<cv::Point2d> tidy(std::vector<cv::Point2d> v) {
     }
   }
   return v;
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 }  // namespace

@@ -4,9 +4,10 @@
 // pixel or so depending on contrast; the halfway crossing does not move.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 namespace pushmog::perception {
 

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 #include <string>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "mask_geometry.hpp"
 #include "outline_fit.hpp"
 #include "parallax.hpp"
 #include "pushmog/planner/perception.hpp"
@@ -245,27 +247,6 @@ double nadir_gap(const std::vector<Vec2>& silhouette, Vec2 nadir) {
   return planner::dot(nadir, u) - extent;
 }
 
-std::vector<cv::Point> outer_contour(const cv::Mat& mask) {
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  std::vector<cv::Point> best;
-  double best_area = -1.0;
-  for (auto& c : contours) {
-    const double a = cv::contourArea(c);
-    if (a > best_area) {
-      best_area = a;
-      best = std::move(c);
-    }
-  }
-  return best;
-}
-
-float median(std::vector<float> values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 struct Found {
   PerceivedObject object;
   cv::Point2d image_centroid;
@@ -357,8 +338,8 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
                          cv::Rect(0, 0, roi.width, roi.height);
     const cv::Mat blob = labels(box) == label;
     const cv::Mat blob_heights = heights.empty() ? cv::Mat() : heights(box);
-    for (const cv::Mat& part : split_region(blob, colour(box), min_pixels)) {
-      std::vector<cv::Point> contour = outer_contour(part);
+    for (const cv::Mat& part : split_region(blob, colour(box), blob_heights, min_pixels)) {
+      std::vector<cv::Point> contour = largest_contour(part);
       if (contour.size() < 3) continue;
       // The contour in image coordinates; edge profiles sample the whole image.
       const cv::Point offset(roi.x + box.x, roi.y + box.y);
@@ -386,7 +367,7 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
       // The top face's polygon, where walls show it apart from the silhouette.
       std::vector<Vec2> top_polygon;
       if (top.walls_visible) {
-        std::vector<cv::Point> top_contour = outer_contour(top.mask);
+        std::vector<cv::Point> top_contour = largest_contour(top.mask);
         for (cv::Point& p : top_contour) p += offset;
         if (const auto top_outline = fit_outline(top_contour, wrap(image), kMaxSilhouetteVertices, kTopReach)) {
           for (const cv::Point2d& p : top_outline->vertices)

@@ -1,9 +1,13 @@
 #include "region_split.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <optional>
+
+#include <opencv2/imgproc.hpp>
+
+#include "mask_geometry.hpp"
 
 namespace pushmog::perception {
 namespace {
@@ -18,27 +22,19 @@ constexpr double kMinPartSolidity = 0.9;
 // A region this solid is one convex object, whatever its outline's pixel noise.
 constexpr double kConvexEnough = 0.98;
 constexpr int kMaxSplitDepth = 6;
+// Tops that stand this far apart (metres) are two objects; a top rises less than kMaxTopSlope
+// a pixel (depth noise is about a millimetre) and stands above kMinTopHeight; one object's top
+// spreads by less than kMaxLevelSpread.
+constexpr double kHeightSeparation = 0.008;
+constexpr float kMaxTopSlope = 0.0015F;
+constexpr float kMinTopHeight = 0.005F;
+constexpr double kMaxLevelSpread = 0.0025;
 
 double solidity(const std::vector<cv::Point>& contour) {
   std::vector<cv::Point> hull;
   cv::convexHull(contour, hull);
   const double hull_area = cv::contourArea(hull);
   return hull_area <= 0.0 ? 1.0 : cv::contourArea(contour) / hull_area;
-}
-
-std::vector<cv::Point> largest_contour(const cv::Mat& mask) {
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  std::vector<cv::Point> best;
-  double best_area = -1.0;
-  for (auto& c : contours) {
-    const double a = cv::contourArea(c);
-    if (a > best_area) {
-      best_area = a;
-      best = std::move(c);
-    }
-  }
-  return best;
 }
 
 // The connected parts of `mask` of at least `min_pixels`.
@@ -95,6 +91,63 @@ std::optional<std::vector<cv::Mat>> split_by_feature(const cv::Mat& region, cons
   for (cv::Mat& m : classes) {
     cv::morphologyEx(m, m, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
     for (cv::Mat& part : parts_of(m, min_pixels)) parts.push_back(std::move(part));
+  }
+  if (parts.size() < 2) return std::nullopt;
+  return parts;
+}
+
+// Splits a region whose top faces stand at two heights clearly apart. Only flat pixels above
+// the table count (tops; walls slope through every height), and each of the two levels must be
+// flat itself: a wall seen broad-on is not a second object. The other pixels (walls, edges) go
+// to the level whose pixels are nearest.
+std::optional<std::vector<cv::Mat>> split_by_height(const cv::Mat& region, const cv::Mat& heights, int min_pixels) {
+  cv::Mat dx, dy;
+  cv::Sobel(heights, dx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+  cv::Sobel(heights, dy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  cv::Mat interior;
+  cv::erode(region, interior, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  const cv::Mat flat = ((cv::abs(dx) + cv::abs(dy)) < kMaxTopSlope) & (heights > kMinTopHeight) & interior;
+  std::vector<float> levels;
+  for (int r = 0; r < region.rows; ++r)
+    for (int c = 0; c < region.cols; ++c)
+      if (flat.at<std::uint8_t>(r, c) != 0) levels.push_back(heights.at<float>(r, c));
+  if (static_cast<int>(levels.size()) < 2 * min_pixels) return std::nullopt;
+  const auto [lowest, highest] = std::minmax_element(levels.begin(), levels.end());
+  if (*highest - *lowest < kHeightSeparation) return std::nullopt;
+  // Two-means in one dimension.
+  double threshold = 0.5 * (*lowest + *highest);
+  std::array<double, 2> mean{}, spread{};
+  std::array<std::size_t, 2> count{};
+  for (int round = 0; round < 20; ++round) {
+    std::array<double, 2> sum{}, squares{};
+    count = {};
+    for (const float h : levels) {
+      const std::size_t k = h < threshold ? 0 : 1;
+      sum[k] += h;
+      squares[k] += static_cast<double>(h) * h;
+      ++count[k];
+    }
+    if (count[0] == 0 || count[1] == 0) return std::nullopt;
+    for (std::size_t k = 0; k < 2; ++k) {
+      mean[k] = sum[k] / static_cast<double>(count[k]);
+      spread[k] = std::sqrt(std::max(0.0, squares[k] / static_cast<double>(count[k]) - mean[k] * mean[k]));
+    }
+    threshold = 0.5 * (mean[0] + mean[1]);
+  }
+  if (mean[1] - mean[0] < kHeightSeparation || spread[0] > kMaxLevelSpread || spread[1] > kMaxLevelSpread ||
+      static_cast<int>(std::min(count[0], count[1])) < min_pixels / 2) {
+    return std::nullopt;
+  }
+  std::array<cv::Mat, 2> distance;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const cv::Mat level = k == 0 ? flat & (heights < threshold) : flat & (heights >= threshold);
+    cv::distanceTransform(~level, distance[k], cv::DIST_L2, 3);
+  }
+  std::vector<cv::Mat> parts;
+  for (std::size_t k = 0; k < 2; ++k) {
+    cv::Mat mine = region & (k == 0 ? distance[0] <= distance[1] : distance[1] < distance[0]);
+    cv::morphologyEx(mine, mine, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3}));
+    for (cv::Mat& part : parts_of(mine, min_pixels)) parts.push_back(std::move(part));
   }
   if (parts.size() < 2) return std::nullopt;
   return parts;
@@ -172,7 +225,8 @@ std::optional<std::vector<cv::Mat>> split_by_shape(const cv::Mat& region, int mi
 
 }  // namespace
 
-std::vector<cv::Mat> split_region(const cv::Mat& region, const cv::Mat& image, int min_pixels) {
+std::vector<cv::Mat> split_region(const cv::Mat& region, const cv::Mat& image, const cv::Mat& heights,
+                                  int min_pixels) {
   cv::Mat chroma(image.size(), CV_32FC2);
   for (int r = 0; r < image.rows; ++r) {
     for (int c = 0; c < image.cols; ++c) {
@@ -191,6 +245,7 @@ std::vector<cv::Mat> split_region(const cv::Mat& region, const cv::Mat& image, i
     std::optional<std::vector<cv::Mat>> parts;
     if (depth < kMaxSplitDepth) {
       parts = split_by_feature(mask, chroma, everywhere, kColourSpread, kColourSeparation, min_pixels);
+      if (!parts && !heights.empty()) parts = split_by_height(mask, heights, min_pixels);
       if (!parts) parts = split_by_shape(mask, min_pixels);
     }
     if (!parts) {

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "mask_geometry.hpp"
 
 namespace pushmog::perception {
 namespace {
@@ -68,13 +71,6 @@ bool fit(const std::vector<Sample>& samples, const std::vector<bool>& inlier, Fi
       field.coefficients[static_cast<std::size_t>(ch)][static_cast<std::size_t>(k)] = solution(k);
   }
   return true;
-}
-
-float median(std::vector<float> values) {
-  if (values.empty()) return 0.0F;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 }  // namespace

@@ -304,5 +304,39 @@ TEST(PerceptionAccuracy, TouchingObjectsOfDifferentColoursAreSeparated) {
   expect_touching_geometry(all);
 }
 
+// Pairs of rectangles side by side, one colour, their union a rectangle (convex): only the
+// heights tell them apart, so depth must.
+TEST(PerceptionAccuracy, TouchingObjectsOfOneColourAndConvexUnionAreSeparatedByDepth) {
+  Scene scene;
+  scene.workspace = {{0.0, 0.0}, {0.7, 0.5}};
+  std::mt19937_64 random(61);
+  std::uniform_real_distribution<double> angle(0.0, std::numbers::pi), low(0.018, 0.024), high(0.032, 0.040);
+  for (int row = 0; row < 2; ++row) {
+    for (int column = 0; column < 4; ++column) {
+      const Vec2 centre{0.1 + 0.165 * column, 0.14 + 0.22 * row};
+      const double theta = angle(random);
+      const Vec2 along = planner::unit_vector(theta);
+      const std::string pair = std::to_string(row * 4 + column);
+      scene.objects.push_back(
+          {"a" + pair, ConvexPolygon::rectangle(centre - along * 0.015, theta, 0.015, 0.02), low(random)});
+      scene.objects.push_back(
+          {"b" + pair, ConvexPolygon::rectangle(centre + along * 0.015, theta, 0.015, 0.02), high(random)});
+    }
+  }
+  sim::RenderSettings settings = camera_settings(61);
+  settings.depth = true;
+  settings.colours.assign(scene.objects.size(), sim::Bgr{60, 150, 90});
+  const sim::Rendering rendering = sim::render_scene(scene, settings);
+  const perception::Perception seen =
+      perceive_rendering(scene, rendering, &*rendering.depth, rendering.camera.intrinsics);
+  EXPECT_EQ(seen.objects.size(), scene.objects.size());
+  const Errors errors = compare(scene, seen.objects, "rectangle pairs");
+  print("touching rectangle pairs, one colour, with depth", errors);
+  // The taller top, shifted away from the nadir by parallax, hides the edge of a shorter
+  // neighbour beyond it: separated they are, but the hidden part is not seen.
+  EXPECT_LT(quantile(errors.centroid, 0.5), 0.002);
+  EXPECT_LT(quantile(errors.centroid, 1.0), 0.006);
+}
+
 }  // namespace
 }  // namespace pushmog
