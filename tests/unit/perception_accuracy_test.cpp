@@ -263,45 +263,35 @@ Scene touching_scene(std::uint64_t seed, bool concave_only, int& pairs) {
   return scene;
 }
 
-TEST(PerceptionAccuracy, TouchingObjectsOfOneColourAreSeparatedByShape) {
+// Four touching scenes from `first_seed` on, perceived; every object must come back on its own.
+// `one_colour` paints every object alike (and keeps only pairs whose union is clearly not
+// convex), so that only the outline's shape tells them apart.
+void expect_touching_pairs_separated(std::uint64_t first_seed, bool one_colour, const char* title) {
   Errors all;
   int total_pairs = 0;
-  for (std::uint64_t s = 41; s <= 44; ++s) {
+  for (std::uint64_t s = first_seed; s < first_seed + 4; ++s) {
     int pairs = 0;
-    const Scene scene = touching_scene(s, true, pairs);
+    const Scene scene = touching_scene(s, one_colour, pairs);
     total_pairs += pairs;
     sim::RenderSettings settings = camera_settings(s);
-    // One colour for every object: only the outline's shape tells two touching objects apart.
-    settings.colours.assign(scene.objects.size(), sim::Bgr{40, 140, 210});
+    if (one_colour) settings.colours.assign(scene.objects.size(), sim::Bgr{40, 140, 210});
     const sim::Rendering rendering = sim::render_scene(scene, settings);
     const perception::Perception seen = perceive_rendering(scene, rendering);
-    const Errors errors = compare(scene, seen.objects, "touching scene " + std::to_string(s));
-    EXPECT_EQ(seen.objects.size(), scene.objects.size());
-    all.add(errors);
+    EXPECT_EQ(seen.objects.size(), scene.objects.size()) << "scene " << s;
+    all.add(compare(scene, seen.objects, std::string(title) + ", scene " + std::to_string(s)));
   }
-  print("touching pairs, one colour", all);
+  print(title, all);
   std::printf("  touching pairs: %d\n", total_pairs);
   EXPECT_GE(total_pairs, 12);
   expect_touching_geometry(all);
 }
 
+TEST(PerceptionAccuracy, TouchingObjectsOfOneColourAreSeparatedByShape) {
+  expect_touching_pairs_separated(41, true, "touching pairs, one colour");
+}
+
 TEST(PerceptionAccuracy, TouchingObjectsOfDifferentColoursAreSeparated) {
-  Errors all;
-  int total_pairs = 0;
-  for (std::uint64_t s = 51; s <= 54; ++s) {
-    int pairs = 0;
-    const Scene scene = touching_scene(s, false, pairs);
-    total_pairs += pairs;
-    const sim::Rendering rendering = sim::render_scene(scene, camera_settings(s));
-    const perception::Perception seen = perceive_rendering(scene, rendering);
-    const Errors errors = compare(scene, seen.objects, "touching colour scene " + std::to_string(s));
-    EXPECT_EQ(seen.objects.size(), scene.objects.size());
-    all.add(errors);
-  }
-  print("touching pairs, palette colours", all);
-  std::printf("  touching pairs: %d\n", total_pairs);
-  EXPECT_GE(total_pairs, 12);
-  expect_touching_geometry(all);
+  expect_touching_pairs_separated(51, false, "touching pairs, palette colours");
 }
 
 // Pairs of rectangles side by side, one colour, their union a rectangle (convex): only the
