@@ -200,8 +200,9 @@ TopFace top_face(const cv::Mat& region, const cv::Mat& image, const cv::Mat& tab
       if (region.at<std::uint8_t>(r, c) == 0) continue;
       const cv::Vec3b b = image.at<cv::Vec3b>(r, c);
       const cv::Vec3f v(b[0], b[1], b[2]);
-      const double to_top = cv::norm(v - top_colour);
-      if (to_top < cv::norm(v - wall_colour) && to_top < cv::norm(v - table.at<cv::Vec3f>(r, c))) {
+      const auto squared = [&](const cv::Vec3f& other) { return (v - other).dot(v - other); };
+      const float to_top = squared(top_colour);
+      if (to_top < squared(wall_colour) && to_top < squared(table.at<cv::Vec3f>(r, c))) {
         top.at<std::uint8_t>(r, c) = 255;
       }
     }

@@ -114,12 +114,15 @@ TableModel fit_table_model(const cv::Mat& image, const cv::Mat& region) {
   }
   TableModel model;
   model.noise_sigma = sigma * static_cast<float>(kFitReduction);  // the reduced image averaged the noise
-  model.colour.create(image.size(), CV_32FC3);
-  for (int r = 0; r < image.rows; ++r) {
-    auto* row = model.colour.ptr<cv::Vec3f>(r);
-    const double y = (r + 0.5 - half_h) / half_h;
-    for (int c = 0; c < image.cols; ++c) row[c] = field.at((c + 0.5 - half_w) / half_w, y);
+  // Evaluated on the reduced grid and interpolated up: over a few pixels the quadratic field is
+  // linear to well under a grey level, and this is most of the fit's cost saved.
+  cv::Mat reduced(small.size(), CV_32FC3);
+  for (int r = 0; r < small.rows; ++r) {
+    auto* row = reduced.ptr<cv::Vec3f>(r);
+    const double y = ((r + 0.5) * kFitReduction - half_h) / half_h;
+    for (int c = 0; c < small.cols; ++c) row[c] = field.at(((c + 0.5) * kFitReduction - half_w) / half_w, y);
   }
+  cv::resize(reduced, model.colour, image.size(), 0, 0, cv::INTER_LINEAR);
   return model;
 }
 
