@@ -26,6 +26,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_subdirectory(planner)
 add_subdirectory(api)
 add_subdirectory(server)
+add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(clients)
 

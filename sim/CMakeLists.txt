@@ -3,3 +3,5 @@ add_subdirectory(world)
 add_subdirectory(bench)
 # The simulated camera: scenes rendered as colour and depth images (issue 5).
 add_subdirectory(camera)
+# The simulated cell: the UR controller's and the gripper's protocols on loopback (issue 6).
+add_subdirectory(cell)

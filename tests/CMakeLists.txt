@@ -15,6 +15,7 @@ endfunction()
 
 if(PUSHMOG_BUILD_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(drivers)
 endif()
 if(PUSHMOG_BUILD_BENCHMARKS)
   add_subdirectory(bench)

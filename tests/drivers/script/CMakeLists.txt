@@ -1,0 +1,15 @@
+# The URScript control program: URControl's framing rules and the register contract.
+add_test(NAME control_script_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_control_script.py
+                 ${PROJECT_SOURCE_DIR}/drivers/ur/scripts/pushmog_control.script
+                 ${PROJECT_SOURCE_DIR}/docs/ur-control-program.md)
+set_tests_properties(control_script_test PROPERTIES TIMEOUT 30)
+
+if(NOT TARGET pushmog_ur_script)
+  include(${PROJECT_SOURCE_DIR}/drivers/ur/script.cmake)
+endif()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(script_client_test script_client_test.cpp)
+target_link_libraries(script_client_test PRIVATE pushmog_ur_script GTest::gtest GTest::gtest_main)
+gtest_discover_tests(script_client_test PROPERTIES TIMEOUT 30)
