@@ -5,9 +5,6 @@ add_test(NAME control_script_test
                  ${PROJECT_SOURCE_DIR}/docs/ur-control-program.md)
 set_tests_properties(control_script_test PROPERTIES TIMEOUT 30)
 
-if(NOT TARGET pushmog_ur_script)
-  include(${PROJECT_SOURCE_DIR}/drivers/ur/script.cmake)
-endif()
 find_package(GTest REQUIRED)
 include(GoogleTest)
 add_executable(script_client_test script_client_test.cpp)

@@ -1,0 +1,19 @@
+# The UR5's drivers. pushmog_rtde: the RTDE codec (framing, packages, data types, the field
+# catalogue; pure) and the RTDE client on plain POSIX sockets.
+find_package(Threads REQUIRED)
+
+add_library(pushmog_rtde STATIC
+  src/rtde_errors.cpp
+  src/rtde_types.cpp
+  src/rtde_packages.cpp
+  src/rtde_fields.cpp
+  src/rtde_recipe.cpp
+  src/rtde_state.cpp
+  src/rtde_stream.cpp
+  src/rtde_client.cpp
+)
+target_include_directories(pushmog_rtde PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pushmog_rtde PUBLIC Threads::Threads)
+
+include(${CMAKE_CURRENT_LIST_DIR}/dashboard.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/script.cmake)
