@@ -17,3 +17,8 @@ target_link_libraries(pushmog_rtde PUBLIC Threads::Threads)
 
 include(${CMAKE_CURRENT_LIST_DIR}/dashboard.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/script.cmake)
+
+# UrArm: moves through the control program over RTDE, recovery through the Dashboard.
+add_library(pushmog_ur_arm STATIC src/ur_arm.cpp)
+target_include_directories(pushmog_ur_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pushmog_ur_arm PUBLIC pushmog_rtde pushmog_dashboard pushmog_ur_script)

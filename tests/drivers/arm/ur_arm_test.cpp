@@ -1,0 +1,205 @@
+// UrArm against the simulated controller over real loopback sockets: the RTDE server, the
+// emulated control program with the kinematic UR5 behind it, and the script port. Moves go
+// through the project's register contract exactly as on the real robot.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include "pushmog/drivers/ur/rtde_robot_status.hpp"
+#include "pushmog/drivers/ur/ur_arm.hpp"
+#include "pushmog/sim/program/control_program_emulator.hpp"
+#include "pushmog/sim/program/kinematic_arm.hpp"
+#include "pushmog/sim/program/script_port_server.hpp"
+#include "pushmog/sim/ur/controller_state.hpp"
+#include "pushmog/sim/ur/rtde_server.hpp"
+
+namespace pushmog {
+namespace {
+
+using drivers::ur::TcpPose;
+using drivers::ur::UrArm;
+using namespace std::chrono_literals;
+
+// The simulated cell's controller side, started on free loopback ports.
+struct SimulatedController {
+  std::shared_ptr<sim::ur::ControllerState> state = std::make_shared<sim::ur::ControllerState>();
+  std::shared_ptr<sim::program::KinematicArm> arm = std::make_shared<sim::program::KinematicArm>();
+  std::shared_ptr<sim::program::ControlProgramEmulator> program =
+      std::make_shared<sim::program::ControlProgramEmulator>(state, arm);
+  sim::ur::RtdeServer rtde{state, {}};
+  sim::program::ScriptPortServer script{program, {}};
+
+  SimulatedController() { program->start_thread(); }
+  ~SimulatedController() { program->stop_thread(); }
+
+  drivers::ur::UrArmOptions options() const {
+    drivers::ur::UrArmOptions o;
+    o.rtde_port = rtde.port();
+    o.script_port = script.port();
+    o.dashboard_port = 1;  // no Dashboard in these tests
+    o.ready_timeout = 2000ms;
+    o.reconnect_attempts = 2;
+    o.reconnect_delay = 100ms;
+    return o;
+  }
+
+  void set_safety(std::uint32_t bits, drivers::ur::SafetyMode mode) {
+    state->update([&](sim::ur::ControllerSnapshot& s) {
+      s.safety_status_bits = bits;
+      s.safety_mode = mode;
+      s.safety_status = mode;
+    });
+  }
+};
+
+double distance(const TcpPose& a, const TcpPose& b) {
+  return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+}
+
+using Matrix = std::array<std::array<double, 3>, 3>;
+
+// Rodrigues: a rotation vector's matrix.
+Matrix rotation(const TcpPose& pose) {
+  const double angle = std::sqrt(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5]);
+  Matrix r{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  if (angle < 1e-12) return r;
+  const double x = pose[3] / angle, y = pose[4] / angle, z = pose[5] / angle;
+  const double c = std::cos(angle), s = std::sin(angle), t = 1 - c;
+  return {{{t * x * x + c, t * x * y - s * z, t * x * z + s * y},
+           {t * x * y + s * z, t * y * y + c, t * y * z - s * x},
+           {t * x * z - s * y, t * y * z + s * x, t * z * z + c}}};
+}
+
+// The angle between two orientations: rotation vectors of the same rotation can differ (at
+// pi, v and -v are one rotation), their matrices cannot.
+double rotation_between(const TcpPose& a, const TcpPose& b) {
+  const Matrix ra = rotation(a), rb = rotation(b);
+  double trace = 0.0;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t k = 0; k < 3; ++k) trace += ra[k][i] * rb[k][i];
+  return std::acos(std::clamp((trace - 1.0) / 2.0, -1.0, 1.0));
+}
+
+TcpPose offset(TcpPose pose, double dx, double dy, double dz) {
+  pose[0] += dx;
+  pose[1] += dy;
+  pose[2] += dz;
+  return pose;
+}
+
+TEST(UrArm, MovesThroughASequenceOfPoses) {
+  SimulatedController controller;
+  UrArm arm(controller.options());
+  EXPECT_EQ(arm.runtime_state(), drivers::ur::RuntimeState::Playing);
+  const TcpPose home = arm.tcp_pose();
+  for (const TcpPose& target : {offset(home, 0.05, 0.0, 0.0), offset(home, 0.05, 0.05, -0.03),
+                                offset(home, -0.04, 0.05, 0.02), home}) {
+    arm.move_l(target, 0.25, 1.2, 10s);
+    const TcpPose reached = arm.tcp_pose();
+    EXPECT_LT(distance(reached, target), 0.001);
+    EXPECT_LT(rotation_between(reached, target), 1e-3);
+  }
+  drivers::ur::JointPositions q = arm.joint_positions();
+  q[0] += 0.2;
+  q[5] -= 0.3;
+  arm.move_j(q, 1.0, 2.0, 10s);
+  const drivers::ur::JointPositions reached = arm.joint_positions();
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(reached[i], q[i], 1e-3);
+}
+
+TEST(UrArm, RefusesBeforeSending) {
+  SimulatedController controller;
+  drivers::ur::UrArmOptions options = controller.options();
+  options.workspace.min = {-0.5, -0.5, 0.0};
+  options.workspace.max = {0.5, 0.5, 0.6};
+  UrArm arm(options);
+  const auto counter = [&] { return controller.state->snapshot().input_registers.int_registers[25]; };
+  const std::int32_t before = counter();
+  const TcpPose home = arm.tcp_pose();
+  EXPECT_THROW(arm.move_l(offset(home, 0.0, 0.0, 5.0), 0.25, 1.2, 5s), drivers::ur::WorkspaceViolation);
+  EXPECT_THROW(arm.move_l(home, 0.0, 1.2, 5s), drivers::ur::MotionRefused);
+  EXPECT_THROW(arm.move_l(home, 0.25, 1000.0, 5s), drivers::ur::MotionRefused);
+  EXPECT_THROW(arm.move_l(home, std::nan(""), 1.2, 5s), drivers::ur::MotionRefused);
+  EXPECT_EQ(counter(), before);
+}
+
+TEST(UrArm, ProtectiveAndEmergencyStopsEndMovesWithTypedErrors) {
+  SimulatedController controller;
+  UrArm arm(controller.options());
+  const TcpPose home = arm.tcp_pose();
+  const auto move = arm.move_l_async(offset(home, 0.2, 0.0, 0.0), 0.05, 0.5);
+  std::this_thread::sleep_for(100ms);
+  namespace bits = drivers::ur::safety_status_bits;
+  controller.set_safety(bits::kProtectiveStopped, drivers::ur::SafetyMode::ProtectiveStop);
+  EXPECT_THROW(arm.wait(move, 10s), drivers::ur::ProtectiveStopped);
+  // The arm stands where the stop caught it, short of the target.
+  EXPECT_GT(distance(arm.tcp_pose(), offset(home, 0.2, 0.0, 0.0)), 0.05);
+  controller.set_safety(bits::kEmergencyStopped | bits::kRobotEmergencyStopped,
+                        drivers::ur::SafetyMode::RobotEmergencyStop);
+  EXPECT_THROW(arm.move_l(home, 0.1, 1.0, 5s), drivers::ur::EmergencyStopped);
+}
+
+TEST(UrArm, ReconnectsAfterTheConnectionDrops) {
+  SimulatedController controller;
+  UrArm arm(controller.options());
+  const TcpPose home = arm.tcp_pose();
+  controller.rtde.drop_connections();
+  EXPECT_THROW(arm.tcp_pose(), drivers::ur::ArmConnectionLost);
+  arm.reconnect();
+  arm.move_l(offset(home, 0.03, 0.0, 0.0), 0.25, 1.2, 10s);
+  EXPECT_LT(distance(arm.tcp_pose(), offset(home, 0.03, 0.0, 0.0)), 0.001);
+}
+
+TEST(UrArm, AStalledStreamIsALostConnection) {
+  SimulatedController controller;
+  drivers::ur::UrArmOptions options = controller.options();
+  options.ready_timeout = 500ms;
+  UrArm arm(options);
+  controller.rtde.stall_stream(true);
+  EXPECT_THROW(arm.tcp_pose(), drivers::ur::ArmConnectionLost);
+  controller.rtde.stall_stream(false);
+  EXPECT_NO_THROW(arm.tcp_pose());
+}
+
+TEST(UrArm, WithoutTheArmTheWatchdogStopsTheProgram) {
+  SimulatedController controller;
+  {
+    UrArm arm(controller.options());
+    const TcpPose home = arm.tcp_pose();
+    arm.move_l_async(offset(home, 0.2, 0.0, 0.0), 0.05, 0.5);
+  }
+  // The destructor stopped the move and the keepalive; within the watchdog's 0.1 s (and the
+  // test's bound) the program stops and the arm comes to rest.
+  for (int i = 0; i < 200 && controller.program->program_running(); ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_FALSE(controller.program->program_running());
+  const auto a = controller.state->snapshot().actual_tcp_pose;
+  std::this_thread::sleep_for(100ms);
+  const auto b = controller.state->snapshot().actual_tcp_pose;
+  EXPECT_LT(distance(a, b), 1e-6);
+}
+
+TEST(UrArm, DestructionDoesNotHangWhenTheControllerIsGone) {
+  auto controller = std::make_unique<SimulatedController>();
+  auto arm = std::make_unique<UrArm>(controller->options());
+  controller->rtde.stop();
+  arm.reset();
+  SUCCEED();
+}
+
+TEST(UrArm, NoControllerIsAConnectionErrorAfterTheRetries) {
+  drivers::ur::UrArmOptions options;
+  {
+    SimulatedController controller;
+    options = controller.options();
+  }
+  options.reconnect_attempts = 1;
+  EXPECT_THROW(UrArm arm(options), drivers::ur::ArmConnectionLost);
+}
+
+}  // namespace
+}  // namespace pushmog

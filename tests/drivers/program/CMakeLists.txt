@@ -1,0 +1,16 @@
+# The simulated controller's program side: UR5 kinematics, the kinematic arm on a test clock,
+# the control-program emulator through the shared ControllerState, and the script port over
+# real loopback sockets (ports chosen by the OS, so ctest -j is safe).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(pushmog_program_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE pushmog_sim_program ${ARGN} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT 60 DISCOVERY_TIMEOUT 30)
+endfunction()
+
+pushmog_program_test(arm_kinematics_test)
+pushmog_program_test(kinematic_arm_test)
+pushmog_program_test(control_program_emulator_test)
+pushmog_program_test(script_port_server_test pushmog_ur_script)

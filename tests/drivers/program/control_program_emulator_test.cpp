@@ -1,0 +1,497 @@
+// The emulated control program through the shared ControllerState, on a test clock: the
+// registers written as a client writes them, the answers read as a client reads them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "program_test_support.hpp"
+#include "pushmog/sim/program/trapezoid_profile.hpp"
+
+namespace pushmog::sim::program {
+namespace {
+
+using test::out_register;
+using ur::ControllerSnapshot;
+using ur::RuntimeState;
+namespace status_bits = drivers::ur::safety_status_bits;
+namespace robot_bits = drivers::ur::robot_status_bits;
+
+constexpr auto kState = registers::kOutState;
+constexpr auto kTaken = registers::kOutTaken;
+constexpr auto kFinished = registers::kOutFinished;
+constexpr auto kHeartbeat = registers::kOutHeartbeat;
+
+Eigen::Vector3d position(const Vector6d& pose) { return {pose[0], pose[1], pose[2]}; }
+Vector6d translated(const Vector6d& pose, double dx, double dy, double dz) {
+  return {pose[0] + dx, pose[1] + dy, pose[2] + dz, pose[3], pose[4], pose[5]};
+}
+double linear_speed(const ControllerSnapshot& s) {
+  return Eigen::Vector3d(s.actual_tcp_speed[0], s.actual_tcp_speed[1], s.actual_tcp_speed[2]).norm();
+}
+
+class EmulatedProgram : public ::testing::Test {
+ protected:
+  void SetUp() override { make({}); }
+
+  void make(ControlProgramOptions options) {
+    options.log = log.sink();
+    emulator = std::make_shared<ControlProgramEmulator>(state, arm, std::move(options));
+  }
+
+  ControllerSnapshot snap() const { return state->snapshot(); }
+
+  // One cycle; the keepalive every 10 cycles (50 Hz at 500 Hz) while `keepalive` is on.
+  void cycle() {
+    if (keepalive && cycle_count % 10 == 0) client.keepalive();
+    ++cycle_count;
+    emulator->cycle();
+  }
+  void run(double seconds) {
+    const auto n = static_cast<int>(std::lround(seconds / emulator->cycle_period()));
+    for (int i = 0; i < n; ++i) cycle();
+  }
+  // Cycles until `done` holds, at most max_seconds of simulated time; the cycles taken, or -1.
+  int run_until(const std::function<bool(const ControllerSnapshot&)>& done, double max_seconds = 20.0) {
+    const auto limit = static_cast<int>(max_seconds / emulator->cycle_period());
+    for (int i = 0; i < limit; ++i) {
+      cycle();
+      if (done(snap())) return i + 1;
+    }
+    return -1;
+  }
+  bool finished(std::int32_t counter) {
+    return run_until([&](const ControllerSnapshot& s) { return out_register(s, kFinished) == counter; }) > 0;
+  }
+  void start() {
+    client.keepalive();
+    ASSERT_TRUE(emulator->start_program());
+    ASSERT_EQ(snap().runtime_state, RuntimeState::Playing);
+  }
+
+  std::shared_ptr<ur::ControllerState> state = std::make_shared<ur::ControllerState>();
+  std::shared_ptr<KinematicArm> arm = std::make_shared<KinematicArm>();
+  test::LogLines log;
+  std::shared_ptr<ControlProgramEmulator> emulator;
+  test::RegisterClient client{state};
+  bool keepalive = true;
+  int cycle_count = 0;
+};
+
+TEST(ArgumentsValid, AreTheScriptsRanges) {
+  EXPECT_TRUE(arguments_valid(1, 3.14, 40.0));
+  EXPECT_FALSE(arguments_valid(1, 3.15, 1.0));
+  EXPECT_FALSE(arguments_valid(1, 1.0, 40.1));
+  EXPECT_FALSE(arguments_valid(1, 0.0, 1.0));
+  EXPECT_TRUE(arguments_valid(2, 3.0, 150.0));
+  EXPECT_FALSE(arguments_valid(2, 3.01, 1.0));
+  EXPECT_FALSE(arguments_valid(2, 0.1, 150.5));
+  EXPECT_FALSE(arguments_valid(2, -0.1, 1.0));
+  EXPECT_FALSE(arguments_valid(3, 0.0, 0.0));  // a stop's deceleration must be > 0
+  EXPECT_TRUE(arguments_valid(3, 0.0, 1000.0));
+  EXPECT_TRUE(arguments_valid(9, 0.0, 1.0));  // unknown: passes here, refused afterwards
+  EXPECT_FALSE(arguments_valid(3, 0.0, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(arguments_valid(2, std::numeric_limits<double>::quiet_NaN(), 1.0));
+}
+
+TEST_F(EmulatedProgram, PublishesTheArmBeforeAnyProgram) {
+  const ControllerSnapshot s = snap();
+  EXPECT_EQ(s.actual_q, arm->state().actual_q);
+  EXPECT_EQ(s.actual_tcp_pose, arm->state().actual_tcp_pose);
+  EXPECT_EQ(s.runtime_state, RuntimeState::Stopped);
+  EXPECT_EQ(out_register(s, kState), 0);
+}
+
+TEST_F(EmulatedProgram, StartTakesTheCounterItFindsAndSaysReady) {
+  client.set_counter(41);
+  start();
+  ControllerSnapshot s = snap();
+  EXPECT_EQ(out_register(s, kTaken), 41);
+  EXPECT_EQ(out_register(s, kFinished), 41);
+  EXPECT_EQ(out_register(s, kState), 1);
+  EXPECT_NE(s.robot_status_bits & robot_bits::kProgramRunning, 0u);
+  for (int i = 0; i < 5; ++i) cycle();
+  s = snap();
+  EXPECT_EQ(out_register(s, kHeartbeat), 5);  // one per control cycle
+  EXPECT_EQ(out_register(s, kState), 1);      // the counter found is not a command
+  EXPECT_TRUE(emulator->program_running());
+}
+
+TEST_F(EmulatedProgram, MovelReachesTheTargetAndReportsDoneWithItsCounter) {
+  start();
+  const Vector6d p0 = snap().actual_tcp_pose;
+  const Vector6d target = translated(p0, 0.05, -0.03, -0.02);
+  const std::int32_t counter = client.send(Command::movel, target, 0.1, 0.5);
+  cycle();
+  ControllerSnapshot s = snap();
+  EXPECT_EQ(out_register(s, kTaken), counter);
+  EXPECT_EQ(out_register(s, kState), 2);
+  EXPECT_NE(out_register(s, kFinished), counter);
+
+  const double length = (position(target) - position(p0)).norm();
+  const double expected = TrapezoidProfile(length, 0.1, 0.5).duration();  // L / v + v / a here
+  ASSERT_NEAR(expected, length / 0.1 + 0.1 / 0.5, 1e-12);
+  const int cycles = run_until([&](const ControllerSnapshot& x) { return out_register(x, kFinished) == counter; });
+  ASSERT_GT(cycles, 0);
+  s = snap();
+  EXPECT_EQ(out_register(s, kState), 3);
+  EXPECT_EQ(out_register(s, kTaken), counter);
+  EXPECT_LT((position(s.actual_tcp_pose) - position(target)).norm(), 1e-6);
+  EXPECT_EQ(s.target_tcp_pose, s.actual_tcp_pose);
+  // Taken in the first cycle, then moved for the trapezoid's time, done in the cycle it arrives.
+  EXPECT_NEAR(cycles * emulator->cycle_period(), expected, 2 * emulator->cycle_period());
+  EXPECT_EQ(linear_speed(s), 0.0);
+}
+
+TEST_F(EmulatedProgram, MovejReachesTheJointTarget) {
+  start();
+  Vector6d q = snap().actual_q;
+  q[0] += 0.3;
+  q[5] -= 0.6;
+  const std::int32_t counter = client.send(Command::movej, q, 1.0, 2.0);
+  ASSERT_TRUE(finished(counter));
+  const ControllerSnapshot s = snap();
+  EXPECT_EQ(out_register(s, kState), 3);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(s.actual_q[i], q[i], 1e-12);
+  EXPECT_EQ(s.target_q, s.actual_q);
+}
+
+TEST_F(EmulatedProgram, RefusesArgumentsOutOfRangeBeforeAnythingMoves) {
+  start();
+  const Vector6d q0 = snap().actual_q;
+  const Vector6d pose = translated(snap().actual_tcp_pose, 0.05, 0.0, 0.0);
+  Vector6d q = q0;
+  q[0] += 0.5;
+  struct Case {
+    Command command;
+    Vector6d target;
+    double speed, acceleration;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Case& c : {Case{Command::movej, q, 3.2, 1.0}, Case{Command::movej, q, 1.0, 41.0},
+                        Case{Command::movej, q, 0.0, 1.0}, Case{Command::movel, pose, 3.5, 1.0},
+                        Case{Command::movel, pose, 0.1, 151.0}, Case{Command::movel, pose, 0.1, 0.0},
+                        Case{Command::movel, pose, nan, 1.0}, Case{Command::stopl, pose, 0.0, 0.0},
+                        Case{Command::stopj, pose, 0.0, -1.0}, Case{Command::none, pose, 0.1, 1.0}}) {
+    const std::int32_t counter = client.send(c.command, c.target, c.speed, c.acceleration);
+    cycle();
+    const ControllerSnapshot s = snap();
+    EXPECT_EQ(out_register(s, kTaken), counter);
+    EXPECT_EQ(out_register(s, kFinished), counter);
+    EXPECT_EQ(out_register(s, kState), 4) << "command " << static_cast<int>(c.command);
+  }
+  // An unknown command id.
+  const std::int32_t unknown = client.send_raw(9, pose, 0.1, 1.0, client.counter() + 1);
+  cycle();
+  EXPECT_EQ(out_register(snap(), kFinished), unknown);
+  EXPECT_EQ(out_register(snap(), kState), 4);
+  run(0.1);
+  EXPECT_EQ(snap().actual_q, q0);  // nothing moved
+  EXPECT_TRUE(log.contains("refused"));
+  EXPECT_TRUE(emulator->program_running());
+}
+
+// The counter is the last thing written: a package that changes target, speed, acceleration
+// and command but not the counter is not a command; the counter's package then runs the values
+// standing in the registers at that moment.
+TEST_F(EmulatedProgram, ACommandIsTakenOnlyWhenItsCounterArrives) {
+  start();
+  const Vector6d q0 = snap().actual_q;
+  Vector6d q = q0;
+  q[0] += 0.3;
+  const std::int32_t counter = client.counter();
+  state->update([&](ControllerSnapshot& s) {
+    for (std::size_t i = 0; i < 6; ++i) s.input_registers.double_registers[registers::kInTarget + i] = q[i];
+    s.input_registers.double_registers[registers::kInSpeed] = 1.0;
+    s.input_registers.double_registers[registers::kInAcceleration] = 2.0;
+    s.input_registers.int_registers[registers::kInCommand] = static_cast<std::int32_t>(Command::movej);
+    ++s.input_packages;
+  });
+  run(0.2);
+  EXPECT_EQ(snap().actual_q, q0);
+  EXPECT_EQ(out_register(snap(), kState), 1);
+  EXPECT_EQ(out_register(snap(), kTaken), counter);
+  state->update([&](ControllerSnapshot& s) {
+    s.input_registers.int_registers[registers::kInCounter] = counter + 1;
+    ++s.input_int_register_writes[registers::kInCounter];
+    ++s.input_packages;
+  });
+  cycle();
+  EXPECT_EQ(out_register(snap(), kTaken), counter + 1);
+  EXPECT_EQ(out_register(snap(), kState), 2);
+  ASSERT_TRUE(finished(counter + 1));
+  EXPECT_NEAR(snap().actual_q[0], q[0], 1e-12);
+}
+
+TEST_F(EmulatedProgram, ActsOncePerCounterValue) {
+  start();
+  Vector6d q = snap().actual_q;
+  q[0] += 0.2;
+  const std::int32_t counter = client.send(Command::movej, q, 1.0, 2.0);
+  ASSERT_TRUE(finished(counter));
+  // The same package again (same counter), now with another target: ignored.
+  Vector6d other = q;
+  other[0] += 0.4;
+  client.send_raw(static_cast<std::int32_t>(Command::movej), other, 1.0, 2.0, counter);
+  run(0.5);
+  EXPECT_NEAR(snap().actual_q[0], q[0], 1e-12);
+  EXPECT_EQ(out_register(snap(), kState), 3);
+}
+
+TEST_F(EmulatedProgram, ANewMoveReplacesARunningOne) {
+  start();
+  const Vector6d p0 = snap().actual_tcp_pose;
+  const std::int32_t first = client.send(Command::movel, translated(p0, 0.0, -0.2, 0.0), 0.1, 0.5);
+  run(0.5);
+  ASSERT_EQ(out_register(snap(), kState), 2);
+  const double y_at_replace = snap().actual_tcp_pose[1];
+  const Vector6d second_target = translated(p0, 0.05, 0.0, -0.05);
+  const std::int32_t second = client.send(Command::movel, second_target, 0.1, 1.0);
+  bool first_reported = false;
+  const int cycles = run_until([&](const ControllerSnapshot& s) {
+    if (out_register(s, kFinished) == first) first_reported = true;
+    return out_register(s, kFinished) == second;
+  });
+  ASSERT_GT(cycles, 0);
+  EXPECT_FALSE(first_reported);  // a killed move never reports done
+  const ControllerSnapshot s = snap();
+  EXPECT_EQ(out_register(s, kTaken), second);
+  EXPECT_EQ(out_register(s, kState), 3);
+  EXPECT_LT((position(s.actual_tcp_pose) - position(second_target)).norm(), 1e-6);
+  EXPECT_GT(y_at_replace, p0[1] - 0.2);  // the first move was cut short
+}
+
+TEST_F(EmulatedProgram, StoplMidMoveStopsShortAndReportsDone) {
+  start();
+  const Vector6d p0 = snap().actual_tcp_pose;
+  const Vector6d target = translated(p0, 0.0, -0.3, 0.0);
+  client.send(Command::movel, target, 0.2, 1.0);
+  run(0.6);  // cruising at 0.2 m/s
+  const int heartbeat_before = out_register(snap(), kHeartbeat);
+  const std::int32_t stop = client.send(Command::stopl, Vector6d{}, 0.0, 2.0);
+  cycle();
+  ControllerSnapshot s = snap();
+  EXPECT_EQ(out_register(s, kTaken), stop);
+  EXPECT_NE(out_register(s, kFinished), stop);  // stopl blocks until the arm is at rest
+  const int cycles = run_until([&](const ControllerSnapshot& x) { return out_register(x, kFinished) == stop; });
+  ASSERT_GT(cycles, 0);
+  s = snap();
+  EXPECT_EQ(out_register(s, kState), 3);
+  EXPECT_EQ(linear_speed(s), 0.0);
+  // 0.1 s at 2 m/s^2 from 0.2 m/s; the main loop (and its heartbeat) waited meanwhile.
+  EXPECT_NEAR(cycles * emulator->cycle_period(), 0.1, 3 * emulator->cycle_period());
+  EXPECT_LE(out_register(s, kHeartbeat) - heartbeat_before, 3);
+  const double travelled = (position(s.actual_tcp_pose) - position(p0)).norm();
+  EXPECT_LT(travelled, 0.3 - 0.1);
+  EXPECT_NEAR(s.actual_tcp_pose[0], p0[0], 1e-6);  // still on the line
+  const Vector6d rest = s.actual_tcp_pose;
+  run(0.2);
+  EXPECT_EQ(snap().actual_tcp_pose, rest);
+  EXPECT_GT(out_register(snap(), kHeartbeat), out_register(s, kHeartbeat));  // the loop runs again
+}
+
+TEST_F(EmulatedProgram, StopjAtRestIsDoneAtOnce) {
+  start();
+  const std::int32_t stop = client.send(Command::stopj, Vector6d{}, 0.0, 3.0);
+  cycle();
+  EXPECT_EQ(out_register(snap(), kFinished), stop);
+  EXPECT_EQ(out_register(snap(), kState), 3);
+}
+
+TEST_F(EmulatedProgram, WatchdogStopsTheProgramAndTheArmDeceleratesToRest) {
+  start();
+  const Vector6d p0 = snap().actual_tcp_pose;
+  const std::int32_t move = client.send(Command::movel, translated(p0, 0.0, -0.3, 0.0), 0.2, 1.0);
+  run(0.4);
+  ASSERT_EQ(out_register(snap(), kState), 2);
+  // The controller stops writing the keepalive.
+  client.keepalive();
+  keepalive = false;
+  const int stopped_after = run_until([&](const ControllerSnapshot& s) { return s.runtime_state != RuntimeState::Playing; });
+  ASSERT_GT(stopped_after, 0);
+  // 0.1 s without a package carrying register 26 (in simulated time, to the cycle).
+  EXPECT_NEAR(stopped_after * emulator->cycle_period(), 0.1, 3 * emulator->cycle_period());
+  ControllerSnapshot s = snap();
+  EXPECT_EQ(s.runtime_state, RuntimeState::Stopped);
+  EXPECT_EQ(s.robot_status_bits & robot_bits::kProgramRunning, 0u);
+  EXPECT_FALSE(emulator->program_running());
+  EXPECT_NE(emulator->last_stop_reason().find("watchdog"), std::string::npos);
+  // The arm decelerates (not a halt): still moving just after the stop, slowing, then at rest.
+  double last = linear_speed(s);
+  EXPECT_GT(last, 0.05);
+  int slowing = 0;
+  for (int i = 0; i < 500 && linear_speed(snap()) > 0.0; ++i) {
+    cycle();
+    const double v = linear_speed(snap());
+    EXPECT_LE(v, last + 1e-9);
+    last = v;
+    ++slowing;
+  }
+  EXPECT_EQ(linear_speed(snap()), 0.0);
+  EXPECT_GT(slowing, 5);
+  // The registers keep their last values; nothing answers any more.
+  s = snap();
+  EXPECT_EQ(out_register(s, kState), 2);
+  EXPECT_EQ(out_register(s, kTaken), move);
+  EXPECT_NE(out_register(s, kFinished), move);
+  const int heartbeat = out_register(s, kHeartbeat);
+  keepalive = true;
+  const std::int32_t ignored = client.send(Command::stopl, Vector6d{}, 0.0, 1.0);
+  run(0.2);
+  EXPECT_EQ(out_register(snap(), kHeartbeat), heartbeat);
+  EXPECT_NE(out_register(snap(), kTaken), ignored);
+  // Sent again, it runs.
+  ASSERT_TRUE(emulator->start_program());
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Playing);
+  EXPECT_EQ(out_register(snap(), kTaken), ignored);  // the counter it finds
+  EXPECT_EQ(out_register(snap(), kState), 1);
+}
+
+TEST_F(EmulatedProgram, KeepalivesJustInsideTheWatchdogKeepItRunning) {
+  start();
+  keepalive = false;
+  for (int i = 0; i < 20; ++i) {
+    run(0.098);
+    client.keepalive();
+  }
+  EXPECT_TRUE(emulator->program_running());
+}
+
+TEST_F(EmulatedProgram, ProtectiveStopHaltsTheArmAtOnceAndStopsTheProgram) {
+  start();
+  const std::int32_t move = client.send(Command::movel, translated(snap().actual_tcp_pose, 0.0, -0.2, 0.0), 0.2, 1.0);
+  run(0.4);
+  ASSERT_GT(linear_speed(snap()), 0.1);
+  state->update([](ControllerSnapshot& s) {
+    s.safety_mode = ur::SafetyMode::ProtectiveStop;
+    s.safety_status = ur::SafetyMode::ProtectiveStop;
+    s.safety_status_bits = status_bits::kProtectiveStopped;
+  });
+  cycle();
+  ControllerSnapshot s = snap();
+  EXPECT_EQ(linear_speed(s), 0.0);
+  for (double v : s.actual_qd) EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(s.runtime_state, RuntimeState::Stopped);
+  EXPECT_NE(emulator->last_stop_reason().find("protective stop"), std::string::npos);
+  const Vector6d halted = s.actual_q;
+  run(0.2);
+  EXPECT_EQ(snap().actual_q, halted);
+  EXPECT_EQ(out_register(snap(), kTaken), move);
+  EXPECT_NE(out_register(snap(), kFinished), move);
+  // No program runs until the stop is unlocked; then it is sent again and works.
+  EXPECT_FALSE(emulator->start_program());
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopped);
+  state->update([](ControllerSnapshot& x) {
+    x.safety_mode = ur::SafetyMode::Normal;
+    x.safety_status = ur::SafetyMode::Normal;
+    x.safety_status_bits = status_bits::kNormalMode;
+  });
+  run(0.05);
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopped);  // not by itself
+  start();
+  Vector6d q = snap().actual_q;
+  q[0] -= 0.2;
+  const std::int32_t next = client.send(Command::movej, q, 1.0, 2.0);
+  ASSERT_TRUE(finished(next));
+  EXPECT_NEAR(snap().actual_q[0], q[0], 1e-12);
+}
+
+TEST_F(EmulatedProgram, EmergencyStopHaltsAndStops) {
+  start();
+  client.send(Command::movel, translated(snap().actual_tcp_pose, 0.1, 0.0, 0.0), 0.2, 1.0);
+  run(0.3);
+  state->update([](ControllerSnapshot& s) { s.safety_status_bits = status_bits::kEmergencyStopped; });
+  cycle();
+  EXPECT_EQ(linear_speed(snap()), 0.0);
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopped);
+  EXPECT_NE(emulator->last_stop_reason().find("emergency stop"), std::string::npos);
+}
+
+TEST_F(EmulatedProgram, ADashboardStopStopsTheMotion) {
+  start();
+  client.send(Command::movel, translated(snap().actual_tcp_pose, 0.0, -0.2, 0.0), 0.2, 1.0);
+  run(0.4);
+  state->update([](ControllerSnapshot& s) { s.runtime_state = RuntimeState::Stopped; });
+  cycle();
+  EXPECT_FALSE(emulator->program_running());
+  EXPECT_GT(linear_speed(snap()), 0.0);  // decelerating
+  ASSERT_GT(run_until([](const ControllerSnapshot& s) { return linear_speed(s) == 0.0; }), 0);
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopped);
+  EXPECT_EQ(snap().robot_status_bits & robot_bits::kProgramRunning, 0u);
+}
+
+TEST_F(EmulatedProgram, AnUnreachablePoseStopsTheProgramWithAClearError) {
+  start();
+  const Vector6d q0 = snap().actual_q;
+  const std::int32_t move = client.send(Command::movel, translated(snap().actual_tcp_pose, -1.0, 0.0, 0.0), 0.1, 1.0);
+  cycle();
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopped);
+  EXPECT_EQ(out_register(snap(), kTaken), move);
+  EXPECT_NE(emulator->last_stop_reason().find("cannot be reached"), std::string::npos) << emulator->last_stop_reason();
+  EXPECT_TRUE(log.contains("cannot be reached"));
+  run(0.1);
+  EXPECT_EQ(snap().actual_q, q0);
+}
+
+TEST_F(EmulatedProgram, ASentProgramReplacesARunningOneOnceTheArmIsAtRest) {
+  start();
+  client.send(Command::movel, translated(snap().actual_tcp_pose, 0.0, -0.2, 0.0), 0.2, 1.0);
+  run(0.4);
+  ASSERT_TRUE(emulator->start_program());
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopping);
+  ASSERT_GT(run_until([](const ControllerSnapshot& s) { return s.runtime_state == RuntimeState::Playing; }), 0);
+  const ControllerSnapshot s = snap();
+  EXPECT_EQ(linear_speed(s), 0.0);
+  EXPECT_EQ(out_register(s, kState), 1);
+  EXPECT_EQ(out_register(s, kTaken), client.counter());
+  EXPECT_EQ(out_register(s, kFinished), client.counter());
+}
+
+TEST_F(EmulatedProgram, AnUnknownProgramPlaysAndStops) {
+  start();
+  emulator->run_unknown_program("other_program");
+  EXPECT_EQ(snap().runtime_state, RuntimeState::Stopped);
+  EXPECT_FALSE(emulator->program_running());
+  EXPECT_TRUE(log.contains("cannot be emulated"));
+}
+
+TEST_F(EmulatedProgram, RunsInItsOwnThreadAndShutsDownCleanly) {
+  emulator->start_thread();
+  EXPECT_TRUE(emulator->thread_running());
+  EXPECT_THROW(emulator->cycle(), std::logic_error);
+  const std::uint64_t before = emulator->cycles();
+  EXPECT_TRUE(test::eventually([&] { return emulator->cycles() > before + 10; }));
+  emulator->stop_thread();
+  emulator->stop_thread();
+  EXPECT_FALSE(emulator->thread_running());
+  emulator->cycle();  // the test clock again
+  emulator->start_thread();
+  // The destructor ends the thread.
+}
+
+TEST(ControlProgramEmulatorOptions, FasterThanRealTime) {
+  auto state = std::make_shared<ur::ControllerState>();
+  ControlProgramOptions options;
+  options.time_scale = 20.0;
+  options.log = [](std::string_view) {};
+  ControlProgramEmulator emulator(state, std::make_shared<KinematicArm>(), options);
+  emulator.start_thread();
+  // Each cycle still advances 1 / 500 s of simulated time; the thread just runs them 20 times
+  // as often (no wall-clock assertion: a loaded machine may fall behind).
+  EXPECT_TRUE(test::eventually([&] { return emulator.simulated_time() >= 2.0; }));
+  emulator.stop_thread();
+  EXPECT_NEAR(emulator.simulated_time(), static_cast<double>(emulator.cycles()) / 500.0, 1e-9);
+}
+
+TEST(ControlProgramEmulatorOptions, RejectsBadConstruction) {
+  auto state = std::make_shared<ur::ControllerState>();
+  auto arm = std::make_shared<KinematicArm>();
+  EXPECT_THROW({ ControlProgramEmulator e(nullptr, arm); }, std::invalid_argument);
+  EXPECT_THROW({ ControlProgramEmulator e(state, nullptr); }, std::invalid_argument);
+  ControlProgramOptions zero;
+  zero.cycle_frequency = 0.0;
+  EXPECT_THROW({ ControlProgramEmulator e(state, arm, zero); }, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pushmog::sim::program
