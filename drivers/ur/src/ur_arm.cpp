@@ -148,19 +148,22 @@ void UrArm::start_program() {
     counter = inputs_.counter;
   }
   std::uint64_t seen = 0;
-  while (true) {
-    const RtdeState state = rtde_->wait_for_state(seen, left_until(deadline));
-    seen = state.sequence();
-    const bool playing = static_cast<RuntimeState>(state.get<std::uint32_t>("runtime_state")) == RuntimeState::Playing;
-    if (playing && output_register(state, kOutState) == kStateReady && output_register(state, kOutTaken) == counter &&
-        output_register(state, kOutFinished) == counter) {
-      return;
+  try {
+    while (Clock::now() < deadline) {
+      const RtdeState state = rtde_->wait_for_state(seen, std::max(left_until(deadline), milliseconds(10)));
+      seen = state.sequence();
+      const bool playing =
+          static_cast<RuntimeState>(state.get<std::uint32_t>("runtime_state")) == RuntimeState::Playing;
+      if (playing && output_register(state, kOutState) == kStateReady &&
+          output_register(state, kOutTaken) == counter && output_register(state, kOutFinished) == counter) {
+        return;
+      }
     }
-    if (Clock::now() >= deadline) {
-      throw ProgramNotRunning("the control program did not start answering within " +
-                              std::to_string(options_.ready_timeout.count()) + " ms");
-    }
+  } catch (const RtdeTimeout&) {
+    // No state until the deadline: reported below like a program that never answers.
   }
+  throw ProgramNotRunning("the control program did not start answering within " +
+                          std::to_string(options_.ready_timeout.count()) + " ms");
 }
 
 void UrArm::start_keepalive() {
