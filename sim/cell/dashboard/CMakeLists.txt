@@ -9,4 +9,4 @@ add_library(pushmog_sim_dashboard STATIC
 )
 target_include_directories(pushmog_sim_dashboard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                         ${PROJECT_SOURCE_DIR}/drivers/ur/include)
-target_link_libraries(pushmog_sim_dashboard PUBLIC Threads::Threads)
+target_link_libraries(pushmog_sim_dashboard PUBLIC Threads::Threads PRIVATE pushmog_dashboard)

@@ -16,7 +16,7 @@ target_include_directories(pushmog_sim_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(pushmog_sim_cell
   PUBLIC pushmog_sim_rtde pushmog_sim_program pushmog_sim_dashboard pushmog_sim_gripper pushmog_sim_camera_endpoint
          pushmog_planner nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::HTTPLIB)
+  PRIVATE PkgConfig::HTTPLIB pushmog_dashboard)
 
 add_executable(pushmog-sim src/main.cpp)
 target_link_libraries(pushmog-sim PRIVATE pushmog_sim_cell pushmog_api CLI11::CLI11)

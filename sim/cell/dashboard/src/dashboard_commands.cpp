@@ -4,44 +4,11 @@
 #include <chrono>
 #include <utility>
 
+#include "pushmog/drivers/ur/dashboard_modes.hpp"
+
 namespace pushmog::sim::cell::detail {
 
 namespace {
-
-const char* robot_mode_name(RobotMode mode) {
-  switch (mode) {
-    case RobotMode::NoController: return "NO_CONTROLLER";
-    case RobotMode::Disconnected: return "DISCONNECTED";
-    case RobotMode::ConfirmSafety: return "CONFIRM_SAFETY";
-    case RobotMode::Booting: return "BOOTING";
-    case RobotMode::PowerOff: return "POWER_OFF";
-    case RobotMode::PowerOn: return "POWER_ON";
-    case RobotMode::Idle: return "IDLE";
-    case RobotMode::Backdrive: return "BACKDRIVE";
-    case RobotMode::Running: return "RUNNING";
-    case RobotMode::UpdatingFirmware: return "UPDATING_FIRMWARE";
-  }
-  return "UNKNOWN";
-}
-
-const char* safety_mode_name(SafetyMode mode) {
-  switch (mode) {
-    case SafetyMode::Normal: return "NORMAL";
-    case SafetyMode::Reduced: return "REDUCED";
-    case SafetyMode::ProtectiveStop: return "PROTECTIVE_STOP";
-    case SafetyMode::Recovery: return "RECOVERY";
-    case SafetyMode::SafeguardStop: return "SAFEGUARD_STOP";
-    case SafetyMode::SystemEmergencyStop: return "SYSTEM_EMERGENCY_STOP";
-    case SafetyMode::RobotEmergencyStop: return "ROBOT_EMERGENCY_STOP";
-    case SafetyMode::Violation: return "VIOLATION";
-    case SafetyMode::Fault: return "FAULT";
-    case SafetyMode::ValidateJointId: return "VALIDATE_JOINT_ID";
-    case SafetyMode::Undefined: return "UNDEFINED_SAFETY_MODE";
-    case SafetyMode::AutomaticModeSafeguardStop: return "AUTOMATIC_MODE_SAFEGUARD_STOP";
-    case SafetyMode::SystemThreePositionEnablingStop: return "SYSTEM_THREE_POSITION_ENABLING_STOP";
-  }
-  return "UNKNOWN";
-}
 
 const char* program_state_name(RuntimeState state) {
   switch (state) {
@@ -88,10 +55,10 @@ DashboardReply answer_command(std::string_view command, ControllerModes& modes, 
   const std::string& version = identity.polyscope_version;
   const bool has_remote_control = at_least(version, 5, 6);
 
-  if (command == "robotmode") return line(std::string("Robotmode: ") + robot_mode_name(modes.robot_mode()));
-  if (command == "safetymode") return line(std::string("Safetymode: ") + safety_mode_name(modes.safety_mode()));
+  if (command == "robotmode") return line(std::string("Robotmode: ") + std::string(drivers::ur::dashboard_name(modes.robot_mode())));
+  if (command == "safetymode") return line(std::string("Safetymode: ") + std::string(drivers::ur::dashboard_name(modes.safety_mode())));
   if (command == "safetystatus" && at_least(version, 5, 4)) {
-    return line(std::string("Safetystatus: ") + safety_mode_name(modes.safety_mode()));
+    return line(std::string("Safetystatus: ") + std::string(drivers::ur::dashboard_name(modes.safety_mode())));
   }
   if (command == "programState") {
     const ModesSnapshot s = modes.snapshot();

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "pushmog/drivers/robotiq/faults.hpp"
+#include "pushmog/drivers/ur/dashboard_modes.hpp"
 #include "pushmog/sim/cell/fault_endpoint.hpp"
 #include "pushmog/sim/cell/modes_bridge.hpp"
 #include "pushmog/sim/robotiq/backend.hpp"
@@ -16,41 +17,6 @@ namespace pushmog::sim::cell {
 namespace {
 
 using nlohmann::json;
-
-const char* robot_mode_name(RobotMode mode) {
-  switch (mode) {
-    case RobotMode::NoController: return "NO_CONTROLLER";
-    case RobotMode::Disconnected: return "DISCONNECTED";
-    case RobotMode::ConfirmSafety: return "CONFIRM_SAFETY";
-    case RobotMode::Booting: return "BOOTING";
-    case RobotMode::PowerOff: return "POWER_OFF";
-    case RobotMode::PowerOn: return "POWER_ON";
-    case RobotMode::Idle: return "IDLE";
-    case RobotMode::Backdrive: return "BACKDRIVE";
-    case RobotMode::Running: return "RUNNING";
-    case RobotMode::UpdatingFirmware: return "UPDATING_FIRMWARE";
-  }
-  return "UNKNOWN";
-}
-
-const char* safety_mode_name(SafetyMode mode) {
-  switch (mode) {
-    case SafetyMode::Normal: return "NORMAL";
-    case SafetyMode::Reduced: return "REDUCED";
-    case SafetyMode::ProtectiveStop: return "PROTECTIVE_STOP";
-    case SafetyMode::Recovery: return "RECOVERY";
-    case SafetyMode::SafeguardStop: return "SAFEGUARD_STOP";
-    case SafetyMode::SystemEmergencyStop: return "SYSTEM_EMERGENCY_STOP";
-    case SafetyMode::RobotEmergencyStop: return "ROBOT_EMERGENCY_STOP";
-    case SafetyMode::Violation: return "VIOLATION";
-    case SafetyMode::Fault: return "FAULT";
-    case SafetyMode::ValidateJointId: return "VALIDATE_JOINT_ID";
-    case SafetyMode::Undefined: return "UNDEFINED_SAFETY_MODE";
-    case SafetyMode::AutomaticModeSafeguardStop: return "AUTOMATIC_MODE_SAFEGUARD_STOP";
-    case SafetyMode::SystemThreePositionEnablingStop: return "SYSTEM_THREE_POSITION_ENABLING_STOP";
-  }
-  return "UNKNOWN";
-}
 
 const char* runtime_state_name(RuntimeState state) {
   switch (state) {
@@ -377,8 +343,8 @@ json SimulatedCell::state() const {
   const ModesSnapshot m = modes_->snapshot();
   const ur::ControllerSnapshot s = state_->snapshot();
   json out;
-  out["modes"] = {{"robot_mode", robot_mode_name(m.robot_mode)},
-                  {"safety_mode", safety_mode_name(m.safety_mode)},
+  out["modes"] = {{"robot_mode", std::string(drivers::ur::dashboard_name(m.robot_mode))},
+                  {"safety_mode", std::string(drivers::ur::dashboard_name(m.safety_mode))},
                   {"runtime_state", runtime_state_name(m.runtime_state)},
                   {"program", m.program},
                   {"remote_control", m.remote_control}};
