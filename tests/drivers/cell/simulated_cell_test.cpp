@@ -321,6 +321,35 @@ TEST_F(CellTest, RtdeStallIsALostConnectionUntilCleared) {
   EXPECT_NO_THROW(arm.tcp_pose());
 }
 
+TEST_F(CellTest, SlowRtdeRepliesWithinTheTimeoutStillConnect) {
+  ASSERT_EQ(inject("rtde-slow", R"({"ms": 300})"), 200);
+  UrArm arm(arm_options());
+  const TcpPose home = arm.tcp_pose();
+  arm.move_l(offset(home, 0.02, 0.0, 0.0), 0.25, 1.2, 10s);
+  EXPECT_LT(distance(arm.tcp_pose(), offset(home, 0.02, 0.0, 0.0)), 0.001);
+  ASSERT_EQ(clear("rtde-slow"), 200);
+}
+
+TEST_F(CellTest, SlowGripperIsATimeoutOnlyBeyondTheClientsTimeout) {
+  rq::GripperOptions options;
+  options.response_timeout = 200ms;
+  rq::RobotiqGripper gripper(rq::SerialLink{cell_.gripper_pty()}, options);
+  gripper.activate(2s);
+  ASSERT_EQ(inject("gripper-slow", R"({"ms": 50})"), 200);
+  EXPECT_NO_THROW((void)gripper.status());
+  ASSERT_EQ(inject("gripper-slow", R"({"ms": 600})"), 200);
+  EXPECT_THROW((void)gripper.status(), rq::ResponseTimeout);
+  ASSERT_EQ(clear("gripper-slow"), 200);
+  EXPECT_TRUE(eventually([&] {
+    try {
+      (void)gripper.status();
+      return true;
+    } catch (const rq::CommunicationError&) {
+      return false;
+    }
+  }));
+}
+
 TEST_F(CellTest, GripperFaultIsTheTypedFault) {
   rq::RobotiqGripper gripper(rq::SerialLink{cell_.gripper_pty()});
   gripper.activate(2s);
