@@ -247,9 +247,10 @@ void UrArm::check_running(const RtdeState& state) const {
     throw EmergencyStopped("the robot is emergency stopped");
   }
   if (safety & bits::kProtectiveStopped) throw ProtectiveStopped("the robot is protective stopped");
-  if (static_cast<RuntimeState>(state.get<std::uint32_t>("runtime_state")) != RuntimeState::Playing) {
+  const auto runtime = static_cast<RuntimeState>(state.get<std::uint32_t>("runtime_state"));
+  if (runtime != RuntimeState::Playing) {
     throw ProgramNotRunning("the control program is not running (runtime state " +
-                            std::to_string(state.get<std::uint32_t>("runtime_state")) + ")");
+                            std::string(runtime_state_name(runtime)) + ")");
   }
 }
 

@@ -18,18 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* runtime_state_name(RuntimeState state) {
-  switch (state) {
-    case RuntimeState::Stopping: return "STOPPING";
-    case RuntimeState::Stopped: return "STOPPED";
-    case RuntimeState::Playing: return "PLAYING";
-    case RuntimeState::Pausing: return "PAUSING";
-    case RuntimeState::Paused: return "PAUSED";
-    case RuntimeState::Resuming: return "RESUMING";
-  }
-  return "UNKNOWN";
-}
-
 json vector_json(const drivers::ur::Vector6d& v) { return json(std::vector<double>(v.begin(), v.end())); }
 
 const std::vector<std::string> kFaultNames = {
@@ -345,7 +333,7 @@ json SimulatedCell::state() const {
   json out;
   out["modes"] = {{"robot_mode", std::string(drivers::ur::dashboard_name(m.robot_mode))},
                   {"safety_mode", std::string(drivers::ur::dashboard_name(m.safety_mode))},
-                  {"runtime_state", runtime_state_name(m.runtime_state)},
+                  {"runtime_state", std::string(drivers::ur::runtime_state_name(m.runtime_state))},
                   {"program", m.program},
                   {"remote_control", m.remote_control}};
   out["controller"] = {{"timestamp", s.timestamp},

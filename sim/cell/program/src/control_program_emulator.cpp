@@ -23,18 +23,6 @@ constexpr std::int32_t kHeartbeatModulus = 1'000'000;
 
 std::int32_t as_int(ProgramState s) { return static_cast<std::int32_t>(s); }
 
-std::string runtime_state_name(RuntimeState s) {
-  switch (s) {
-    case RuntimeState::Stopping: return "STOPPING";
-    case RuntimeState::Stopped: return "STOPPED";
-    case RuntimeState::Playing: return "PLAYING";
-    case RuntimeState::Pausing: return "PAUSING";
-    case RuntimeState::Paused: return "PAUSED";
-    case RuntimeState::Resuming: return "RESUMING";
-  }
-  return std::to_string(static_cast<std::uint32_t>(s));
-}
-
 }  // namespace
 
 bool arguments_valid(std::int32_t command, double speed, double acceleration) {
@@ -211,7 +199,7 @@ void ControlProgramEmulator::cycle_locked() {
   } else if (program_.running) {
     if (snapshot.runtime_state != RuntimeState::Playing) {
       writes.keep_runtime_state = true;
-      end_program("runtime_state set to " + runtime_state_name(snapshot.runtime_state) + " (a Dashboard stop)", true,
+      end_program("runtime_state set to " + std::string(drivers::ur::runtime_state_name(snapshot.runtime_state)) + " (a Dashboard stop)", true,
                   writes);
     } else if (fault) {
       end_program("runtime error: " + *fault, false, writes);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 
 namespace pushmog::drivers::ur {
 
@@ -44,6 +45,19 @@ enum class RuntimeState : std::uint32_t {
   Paused = 4,
   Resuming = 5,
 };
+
+// The name UR's documentation gives a runtime state; "UNKNOWN" for a code newer than this list.
+constexpr std::string_view runtime_state_name(RuntimeState state) {
+  switch (state) {
+    case RuntimeState::Stopping: return "STOPPING";
+    case RuntimeState::Stopped: return "STOPPED";
+    case RuntimeState::Playing: return "PLAYING";
+    case RuntimeState::Pausing: return "PAUSING";
+    case RuntimeState::Paused: return "PAUSED";
+    case RuntimeState::Resuming: return "RESUMING";
+  }
+  return "UNKNOWN";
+}
 
 namespace robot_status_bits {
 inline constexpr std::uint32_t kPowerOn = 1u << 0;
