@@ -30,6 +30,7 @@
 #include "pushmog/server/problem.hpp"
 #include "pushmog/server/request_id.hpp"
 #include "pushmog/server/server.hpp"
+#include "running_server.hpp"
 
 namespace pushmog::server {
 namespace {
@@ -49,53 +50,8 @@ std::string read_file(const std::string& path) {
 
 const std::string kSceneText = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/scene-small.json");
 
-ServerConfig test_config() {
-  ServerConfig config;
-  config.host = "127.0.0.1";
-  config.port = 0;
-  config.threads = 4;
-  // An idle keep-alive connection holds stop() this long.
-  config.keep_alive_timeout = 1s;
-  return config;
-}
-
-// A server serving on its own thread for the life of the object.
-class RunningServer {
- public:
-  explicit RunningServer(ServerConfig config = test_config()) : server_(config, log_) {
-    port_ = server_.bind();
-    thread_ = std::thread([this] { server_.serve(); });
-    const auto give_up = std::chrono::steady_clock::now() + 5s;
-    while (!server_.is_running() && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(1ms);
-    EXPECT_TRUE(server_.is_running());
-  }
-  ~RunningServer() { stop(); }
-
-  httplib::Client client() const {
-    httplib::Client client("127.0.0.1", port_);
-    client.set_tcp_nodelay(true);
-    client.set_read_timeout(30, 0);
-    return client;
-  }
-  Server& server() { return server_; }
-  int port() const { return port_; }
-
-  void stop() {
-    server_.stop();
-    if (thread_.joinable()) thread_.join();
-  }
-  // Everything the server logged; stops it first, so that no thread still writes.
-  std::string log() {
-    stop();
-    return log_.str();
-  }
-
- private:
-  std::ostringstream log_;  // before server_, which writes to it
-  Server server_;
-  int port_ = 0;
-  std::thread thread_;
-};
+using testing::RunningServer;
+using testing::test_config;
 
 httplib::Result post(httplib::Client& client, const std::string& path, const std::string& body,
                      const std::string& content_type = std::string(kJsonType), const httplib::Headers& headers = {}) {

@@ -1,0 +1,102 @@
+// The loop of the paper's Alg. 1 on the cell: image, plan, the first cluster's pushes and its
+// grasp, the trip to the bin, image again; until the table is clear or the trip limit. Faults
+// follow the configuration's policy (README): a safety stop halts and waits for the operator (or
+// ends the run), a lost arm connection gets bounded reconnects, the camera and the planner
+// bounded retries; anything else, or a policy that gives up, is a safe stop. After a recovered
+// fault the arm rises straight up, finishes the trip if the gripper still holds something, goes
+// home and the loop looks again.
+//
+// Objects are accounted for by counting the table before and after each trip: what left the
+// table while the gripper held something at the bin was transported, what left otherwise was
+// lost. The summary's unaccounted is what no image could settle, so that always
+// objects_initial = transported + lost + on_table + unaccounted.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "pushmog/cell/cell_config.hpp"
+#include "pushmog/cell/cell_devices.hpp"
+#include "pushmog/cell/plan_view.hpp"
+#include "pushmog/cell/run_report.hpp"
+#include "pushmog/cell/table_frame.hpp"
+#include "pushmog/cell/trip_actions.hpp"
+
+namespace pushmog::cell {
+
+struct CellDevices {
+  Arm& arm;
+  Gripper& gripper;
+  Camera& camera;
+  Planner& planner;
+  TableCounter& counter;
+  Clock& clock;
+};
+
+enum class RunEnd { cleared, trip_limit, stopped };
+const char* to_string(RunEnd end);
+
+struct RunSummary {
+  RunEnd end = RunEnd::stopped;
+  std::string reason;  // the fault that stopped the run
+  int trips = 0;       // grasps attempted
+  int objects_initial = 0;
+  int transported = 0;
+  int on_table = 0;  // at the last image
+  int lost = 0;
+  int unaccounted = 0;
+  int expected_transported = 0;  // the plans' expected counts of the grasps made
+  int pushes = 0;
+  int empty_grasps = 0;  // the gripper closed on nothing
+  int faults = 0;
+  double opt() const { return trips > 0 ? static_cast<double>(transported) / trips : 0.0; }
+};
+
+class CellRun {
+ public:
+  // `stop_requested` (a signal handler's flag) ends the run with a safe stop at the next action.
+  CellRun(const CellConfig& config, CellDevices devices, RunReport& report,
+          const std::atomic<bool>* stop_requested = nullptr);
+  RunSummary run();
+
+ private:
+  struct PendingTrip {
+    int trip = 0;         // 0: the trip never reached its grasp
+    int before = 0;       // objects on the table when it was planned
+    int expected = 0;
+    bool held = false;    // the gripper held something when it reached the bin
+  };
+
+  void execute_trip(const PlanView& plan);
+  GripOutcome execute(const CellAction& action);
+  drivers::camera::Frame capture();
+  PlannedTable plan_with_retries(const drivers::camera::Frame& frame);
+  void settle(int on_table_now);
+  bool recover(const CellFault& fault);
+  bool wait_for_operator(FaultKind kind);
+  void retreat();
+  void final_count();
+  void report(std::string_view event, const nlohmann::ordered_json& fields);
+  void report_fault(const CellFault& fault, std::string_view resolution);
+  RunSummary finish(RunEnd end, std::string reason);
+
+  const CellConfig& config_;
+  CellDevices devices_;
+  RunReport& report_;
+  const std::atomic<bool>* stop_requested_;
+  TableFrame frame_;
+  JawState jaw_;
+  double approach_z_ = 0.0;
+  std::string current_action_;
+  std::optional<PendingTrip> pending_;
+  bool seen_table_ = false;
+  RunSummary summary_;
+  double motion_seconds_ = 0.0;
+  double capture_seconds_ = 0.0;
+  double planning_seconds_ = 0.0;
+  double waiting_seconds_ = 0.0;
+};
+
+}  // namespace pushmog::cell

@@ -1,0 +1,386 @@
+#include "pushmog/cell/cell_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pushmog::cell {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start, Clock::time_point now) {
+  return std::chrono::duration<double>(now - start).count();
+}
+
+double distance(const Point3& a, const Point3& b) {
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+constexpr int kMaxFaultsInARow = 5;
+
+bool recoverable_later(FaultKind kind) { return kind == FaultKind::camera || kind == FaultKind::planner; }
+
+}  // namespace
+
+const char* to_string(RunEnd end) {
+  switch (end) {
+    case RunEnd::cleared:
+      return "cleared";
+    case RunEnd::trip_limit:
+      return "trip_limit";
+    case RunEnd::stopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+CellRun::CellRun(const CellConfig& config, CellDevices devices, RunReport& report,
+                 const std::atomic<bool>* stop_requested)
+    : config_(config),
+      devices_(devices),
+      report_(report),
+      stop_requested_(stop_requested),
+      frame_(config.table.to_robot) {
+  jaw_.yaw = config.home.yaw;
+  approach_z_ = config.heights.approach;
+}
+
+void CellRun::report(std::string_view event, const nlohmann::ordered_json& fields) {
+  report_.event(event, fields, devices_.clock.now());
+}
+
+void CellRun::report_fault(const CellFault& fault, std::string_view resolution) {
+  report("fault", {{"kind", to_string(fault.kind())},
+                   {"message", fault.what()},
+                   {"during", current_action_},
+                   {"trip", summary_.trips + (pending_ && pending_->trip == 0 ? 1 : 0)},
+                   {"resolution", resolution}});
+}
+
+RunSummary CellRun::run() {
+  report("start", {{"planner", config_.planner.url},
+                   {"policy", config_.planner.policy},
+                   {"input", config_.planner.input == PlanInput::image ? "image" : "object-map"},
+                   {"robot", config_.robot.host},
+                   {"gripper", config_.gripper.device},
+                   {"camera", config_.camera.source}});
+  int trip_limit = config_.run.max_trips;
+  bool activated = false;
+  int faults_in_a_row = 0;
+  for (;;) {
+    try {
+      if (!activated) {
+        current_action_ = "activate gripper";
+        devices_.gripper.activate();
+        activated = true;
+        execute({CellAction::Kind::open, "open", {}, 0.0, 0.0, config_.gripper.open_opening});
+        execute(home_action(config_, jaw_));
+      }
+      const drivers::camera::Frame frame = capture();
+      const PlannedTable table = plan_with_retries(frame);
+      PlanView plan;
+      try {
+        plan = read_plan(table.plan, table.objects);
+      } catch (const PlanFormatError& e) {
+        throw CellFault(FaultKind::planner_refused, std::string("unreadable plan: ") + e.what());
+      }
+      const int count = static_cast<int>(plan.objects.size());
+      settle(count);
+      if (!seen_table_) {
+        seen_table_ = true;
+        summary_.objects_initial = count;
+        if (trip_limit == 0) trip_limit = 3 * count;
+      }
+      report("plan", {{"trip", summary_.trips + 1},
+                      {"objects", count},
+                      {"clusters", plan.clusters},
+                      {"expected_opt", plan.expected_opt},
+                      {"planning_ms", plan.planning_ms},
+                      {"request_id", table.request_id}});
+      if (count == 0) return finish(RunEnd::cleared, "");
+      if (summary_.trips >= trip_limit) return finish(RunEnd::trip_limit, "");
+      execute_trip(plan);
+      faults_in_a_row = 0;
+    } catch (const CellFault& fault) {
+      ++summary_.faults;
+      // A fault that comes back after every recovery would loop for ever without a trip.
+      if (++faults_in_a_row > kMaxFaultsInARow) {
+        report_fault(fault, "stop: too many faults in a row");
+        return finish(RunEnd::stopped, std::string(to_string(fault.kind())) + ": " + fault.what());
+      }
+      if (!recover(fault)) return finish(RunEnd::stopped, std::string(to_string(fault.kind())) + ": " + fault.what());
+    }
+  }
+}
+
+drivers::camera::Frame CellRun::capture() {
+  current_action_ = "capture";
+  for (int attempt = 0;; ++attempt) {
+    const auto start = devices_.clock.now();
+    try {
+      drivers::camera::Frame frame = devices_.camera.capture();
+      capture_seconds_ += seconds_since(start, devices_.clock.now());
+      return frame;
+    } catch (const CellFault& fault) {
+      if (attempt >= config_.camera.retries) throw;
+      report_fault(fault, "retry");
+      devices_.clock.sleep_for(config_.camera.retry_delay);
+    }
+  }
+}
+
+PlannedTable CellRun::plan_with_retries(const drivers::camera::Frame& frame) {
+  current_action_ = "plan";
+  if (stop_requested_ != nullptr && stop_requested_->load()) throw CellFault(FaultKind::interrupted, "stop requested");
+  for (int attempt = 0;; ++attempt) {
+    const auto start = devices_.clock.now();
+    try {
+      PlannedTable table = devices_.planner.plan(frame);
+      planning_seconds_ += seconds_since(start, devices_.clock.now());
+      return table;
+    } catch (const CellFault& fault) {
+      if (fault.kind() != FaultKind::planner || attempt >= config_.planner.retries) throw;
+      report_fault(fault, "retry");
+      devices_.clock.sleep_for(config_.planner.retry_delay * (1 << std::min(attempt, 4)));
+    }
+  }
+}
+
+void CellRun::settle(int on_table_now) {
+  summary_.on_table = on_table_now;
+  if (!pending_) return;
+  const PendingTrip trip = *pending_;
+  pending_.reset();
+  const int removed = std::max(trip.before - on_table_now, 0);
+  const int transported = trip.held ? removed : 0;
+  summary_.transported += transported;
+  summary_.lost += removed - transported;
+  if (trip.trip == 0) {
+    if (removed > 0) report("lost", {{"objects", removed}, {"during", "interrupted trip"}});
+    return;
+  }
+  if (transported == 0) ++summary_.empty_grasps;
+  report("trip", {{"trip", trip.trip},
+                  {"expected_count", trip.expected},
+                  {"held_at_bin", trip.held},
+                  {"removed", removed},
+                  {"transported", transported},
+                  {"lost", removed - transported},
+                  {"on_table", on_table_now}});
+}
+
+void CellRun::execute_trip(const PlanView& plan) {
+  approach_z_ = approach_height(config_, plan);
+  pending_ = PendingTrip{0, static_cast<int>(plan.objects.size()), 0, false};
+  for (const PlanStep& step : plan.first_trip()) {
+    const auto start = devices_.clock.now();
+    if (const auto* push = std::get_if<PushMove>(&step)) {
+      for (const CellAction& a : push_actions(config_, *push, plan.object(push->object).height, approach_z_, jaw_)) {
+        execute(a);
+      }
+      ++summary_.pushes;
+      report("push", {{"trip", summary_.trips + 1},
+                      {"object", push->object},
+                      {"start", {push->start.x, push->start.y}},
+                      {"end", {push->end.x, push->end.y}},
+                      {"predicted_position", {push->predicted_position.x, push->predicted_position.y}},
+                      {"seconds", seconds_since(start, devices_.clock.now())}});
+      continue;
+    }
+    const auto& grasp = std::get<GraspMove>(step);
+    pending_->expected = grasp.expected_count;
+    GripOutcome closed;
+    for (const CellAction& a : grasp_actions(config_, grasp, approach_z_, jaw_)) {
+      if (a.kind == CellAction::Kind::close) {
+        pending_->trip = ++summary_.trips;
+        summary_.expected_transported += grasp.expected_count;
+        closed = execute(a);
+        report("grasp", {{"trip", summary_.trips},
+                         {"objects", grasp.objects},
+                         {"expected_count", grasp.expected_count},
+                         {"object_detected", closed.object},
+                         {"opening", closed.opening}});
+        if (!closed.object) break;
+        continue;
+      }
+      if (a.kind == CellAction::Kind::release) pending_->held = devices_.gripper.holding();
+      execute(a);
+    }
+    if (!closed.object) {
+      execute({CellAction::Kind::open, "grasp: empty, open", {}, 0.0, 0.0, config_.gripper.open_opening});
+      execute({CellAction::Kind::move, "grasp: empty, rise", {grasp.center.x, grasp.center.y, approach_z_}, jaw_.yaw,
+               config_.speeds.approach, 0.0});
+    }
+    report("carried", {{"trip", summary_.trips},
+                       {"held_at_bin", pending_->held},
+                       {"seconds", seconds_since(start, devices_.clock.now())}});
+    break;
+  }
+  execute(home_action(config_, jaw_));
+}
+
+GripOutcome CellRun::execute(const CellAction& action) {
+  if (stop_requested_ != nullptr && stop_requested_->load()) {
+    throw CellFault(FaultKind::interrupted, "stop requested before " + action.label);
+  }
+  current_action_ = action.label;
+  const auto start = devices_.clock.now();
+  GripOutcome outcome;
+  switch (action.kind) {
+    case CellAction::Kind::move: {
+      const Point3 target = frame_.to_base(action.position);
+      if (!box_contains(config_.safety.box, target)) {
+        throw CellFault(FaultKind::unsafe_target, action.label + ": target (" + std::to_string(target[0]) + ", " +
+                                                      std::to_string(target[1]) + ", " + std::to_string(target[2]) +
+                                                      ") in the base frame is outside the safety box; not sent");
+      }
+      const drivers::ur::Vector6d here = devices_.arm.tcp_pose();
+      const double way = distance({here[0], here[1], here[2]}, target);
+      const double expected = way / action.speed + action.speed / config_.speeds.acceleration + 0.5;
+      const auto timeout = std::chrono::milliseconds(std::llround(expected * 1e3)) + config_.run.motion_timeout_margin;
+      devices_.arm.move_l(frame_.tool_pose(action.position, action.jaw_yaw), action.speed,
+                          config_.speeds.acceleration, timeout);
+      break;
+    }
+    case CellAction::Kind::open:
+    case CellAction::Kind::release:
+      outcome = devices_.gripper.move_to(action.opening);
+      break;
+    case CellAction::Kind::close:
+      outcome = devices_.gripper.close();
+      break;
+  }
+  motion_seconds_ += seconds_since(start, devices_.clock.now());
+  return outcome;
+}
+
+bool CellRun::wait_for_operator(FaultKind kind) {
+  const auto start = devices_.clock.now();
+  const auto deadline = start + config_.safety.operator_timeout;
+  bool told = false;
+  for (;;) {
+    try {
+      const ArmSafety safety = devices_.arm.safety();
+      if (safety == ArmSafety::normal) break;
+      if (kind == FaultKind::protective_stop && safety == ArmSafety::protective_stop && config_.safety.auto_unlock) {
+        devices_.arm.unlock_protective_stop();
+        continue;
+      }
+    } catch (const CellFault& refused) {
+      // The controller refuses to unlock within its hold after the stop: keep waiting.
+      if (!told) report("waiting", {{"for", "unlock"}, {"message", refused.what()}});
+      told = true;
+    }
+    if (devices_.clock.now() >= deadline) {
+      waiting_seconds_ += seconds_since(start, devices_.clock.now());
+      return false;
+    }
+    devices_.clock.sleep_for(config_.safety.poll_interval);
+  }
+  waiting_seconds_ += seconds_since(start, devices_.clock.now());
+  report("resumed", {{"after", to_string(kind)}, {"waited_s", seconds_since(start, devices_.clock.now())}});
+  return true;
+}
+
+bool CellRun::recover(const CellFault& fault) {
+  const FaultKind kind = fault.kind();
+  if (kind == FaultKind::protective_stop || kind == FaultKind::emergency_stop) {
+    if (config_.safety.on_safety_stop == SafetyStopPolicy::stop) {
+      report_fault(fault, "stop");
+      return false;
+    }
+    report_fault(fault, "wait for the operator");
+    if (!wait_for_operator(kind)) {
+      report("gave_up", {{"after", to_string(kind)}, {"reason", "the stop was not cleared in time"}});
+      return false;
+    }
+  } else if (kind == FaultKind::arm_connection) {
+    report_fault(fault, "reconnect");
+    bool back = false;
+    for (int attempt = 1; attempt <= config_.run.arm_reconnects && !back; ++attempt) {
+      devices_.clock.sleep_for(config_.run.reconnect_delay);
+      try {
+        devices_.arm.reconnect();
+        back = true;
+      } catch (const CellFault& again) {
+        report("reconnect_failed", {{"attempt", attempt}, {"message", again.what()}});
+      }
+    }
+    if (!back) return false;
+  } else if (kind == FaultKind::arm_program) {
+    report_fault(fault, "restart the program");
+  } else {
+    report_fault(fault, recoverable_later(kind) ? "stop: retries exhausted" : "stop");
+    return false;
+  }
+  try {
+    devices_.arm.restart_program();
+    retreat();
+  } catch (const CellFault& during) {
+    report_fault(during, "stop: fault while recovering");
+    return false;
+  }
+  return true;
+}
+
+void CellRun::retreat() {
+  const ToolInTable here = frame_.to_table(devices_.arm.tcp_pose());
+  if (here.position[2] < approach_z_) {
+    execute({CellAction::Kind::move, "recover: rise", {here.position[0], here.position[1], approach_z_}, jaw_.yaw,
+             config_.speeds.approach, 0.0});
+  }
+  if (devices_.gripper.holding()) {
+    for (const CellAction& a : carry_actions(config_, frame_.to_table(devices_.arm.tcp_pose()).position, jaw_)) {
+      if (a.kind == CellAction::Kind::release && pending_) pending_->held = devices_.gripper.holding();
+      execute(a);
+    }
+  } else {
+    execute({CellAction::Kind::open, "recover: open", {}, 0.0, 0.0, config_.gripper.open_opening});
+  }
+  execute(home_action(config_, jaw_));
+}
+
+void CellRun::final_count() {
+  if (!pending_) return;
+  try {
+    current_action_ = "final count";
+    settle(static_cast<int>(devices_.counter.count(devices_.camera.capture())));
+  } catch (const std::exception& e) {
+    // Which of the objects the trip started with are still on the table no image can say.
+    report("unaccounted", {{"trip", pending_->trip}, {"objects", pending_->before}, {"reason", e.what()}});
+    summary_.unaccounted = pending_->before;
+    summary_.on_table = 0;
+    pending_.reset();
+  }
+}
+
+RunSummary CellRun::finish(RunEnd end, std::string reason) {
+  if (end == RunEnd::stopped) {
+    devices_.arm.stop();
+    final_count();
+  }
+  summary_.end = end;
+  summary_.reason = std::move(reason);
+  report("summary", {{"end", to_string(end)},
+                     {"reason", summary_.reason},
+                     {"trips", summary_.trips},
+                     {"objects_initial", summary_.objects_initial},
+                     {"transported", summary_.transported},
+                     {"on_table", summary_.on_table},
+                     {"lost", summary_.lost},
+                     {"unaccounted", summary_.unaccounted},
+                     {"opt", summary_.opt()},
+                     {"expected_transported", summary_.expected_transported},
+                     {"pushes", summary_.pushes},
+                     {"empty_grasps", summary_.empty_grasps},
+                     {"faults", summary_.faults},
+                     {"seconds",
+                      {{"motion", motion_seconds_},
+                       {"capture", capture_seconds_},
+                       {"planning", planning_seconds_},
+                       {"waiting", waiting_seconds_}}}});
+  return summary_;
+}
+
+}  // namespace pushmog::cell

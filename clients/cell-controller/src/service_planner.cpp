@@ -1,0 +1,80 @@
+#include "local_perception.hpp"
+#include "pushmog/cell/hardware.hpp"
+#include "pushmog/client/planning_client.hpp"
+#include "pushmog/planner/perception.hpp"
+
+namespace pushmog::cell {
+
+namespace {
+
+class ServicePlanner final : public Planner {
+ public:
+  explicit ServicePlanner(const CellConfig& config) : config_(config), client_(options(config.planner)) {
+    request_ = config.planner.request;
+    const planner::Workspace& w = config.table.workspace;
+    request_["workspace"] = {{"min", {w.min.x, w.min.y}}, {"max", {w.max.x, w.max.y}}};
+    request_["bin"] = {{"position", {config.table.bin.x, config.table.bin.y}}};
+    request_["policy"] = config.planner.policy;
+  }
+
+  PlannedTable plan(const drivers::camera::Frame& frame) override {
+    try {
+      if (config_.planner.input == PlanInput::object_map) {
+        nlohmann::json scene = request_;
+        scene["objects"] = perceive_objects(frame, config_.table.workspace);
+        PlannedTable table{client_.plan(scene), scene["objects"], client_.last_request_id()};
+        return table;
+      }
+      client::ImageInput input;
+      const std::vector<std::uint8_t> png = perception::encode_png(frame.colour);
+      input.image.assign(png.begin(), png.end());
+      if (frame.depth) {
+        const std::vector<std::uint8_t> depth = perception::encode_png(*frame.depth);
+        input.depth = std::string(depth.begin(), depth.end());
+      }
+      input.request = request_;
+      nlohmann::json answer = client_.plan(input);
+      if (!answer.contains("perceived_scene") || !answer["perceived_scene"].contains("objects")) {
+        throw CellFault(FaultKind::planner_refused, "the plan of an image has no perceived_scene.objects");
+      }
+      nlohmann::json objects = answer["perceived_scene"]["objects"];
+      return {std::move(answer), std::move(objects), client_.last_request_id()};
+    } catch (const client::TransportError& e) {
+      throw CellFault(FaultKind::planner, e.what());
+    } catch (const client::ProblemError& e) {
+      const bool transient = e.status() == 429 || e.status() >= 500;
+      throw CellFault(transient ? FaultKind::planner : FaultKind::planner_refused, e.what());
+    } catch (const client::ClientError& e) {
+      throw CellFault(FaultKind::planner_refused, e.what());
+    }
+  }
+
+ private:
+  static client::ClientOptions options(const PlannerConfig& config) {
+    client::ClientOptions o;
+    o.base_url = config.url;
+    o.connect_timeout = config.connect_timeout;
+    o.read_timeout = config.read_timeout;
+    o.write_timeout = config.read_timeout;
+    // The run retries itself, so that every attempt is in its report.
+    o.retries = 0;
+    o.bearer_token = config.bearer_token;
+    return o;
+  }
+
+  const CellConfig& config_;
+  client::PlanningClient client_;
+  nlohmann::json request_;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_service_planner(const CellConfig& config) {
+  try {
+    return std::make_unique<ServicePlanner>(config);
+  } catch (const std::invalid_argument& e) {
+    throw CellFault(FaultKind::planner_refused, std::string("planner: ") + e.what());
+  }
+}
+
+}  // namespace pushmog::cell

@@ -1,0 +1,21 @@
+// An answer of the service to what the caller gets: the JSON of a 2xx, or the exception that
+// says why there is none.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string_view>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+namespace pushmog::client::detail {
+
+// Retry-After as delay-seconds; absent when empty, an HTTP date, or not a number of seconds.
+std::optional<std::chrono::seconds> parse_retry_after(std::string_view value);
+
+// The body of a 2xx answer, which must be application/json. Throws ProblemError for any other
+// status with an application/problem+json object body, UnexpectedResponse otherwise.
+nlohmann::json json_answer(const httplib::Response& response);
+
+}  // namespace pushmog::client::detail

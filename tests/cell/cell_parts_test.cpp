@@ -1,0 +1,229 @@
+// The controller's pure parts: the configuration (the example files and every kind of mistake),
+// the table frame, the jaw's yaw, the plan reader and the paper's push and grasp steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "pushmog/cell/cell_config.hpp"
+#include "pushmog/cell/plan_view.hpp"
+#include "pushmog/cell/table_frame.hpp"
+#include "pushmog/cell/trip_actions.hpp"
+
+namespace pushmog::cell {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+nlohmann::json minimal() {
+  return nlohmann::json::parse(R"({
+    "planner": {"url": "http://127.0.0.1:8080"},
+    "robot": {"host": "10.0.0.2"},
+    "gripper": {"device": "/dev/ttyUSB0"},
+    "camera": {"source": "v4l2:0"},
+    "table": {"workspace": {"min": [0, 0], "max": [0.6, 0.4]}, "bin": [0.75, 0.2],
+              "to_robot": {"translation": [-0.3, 0.2, 0.0]}},
+    "home": {"position": [0.3, 0.2, 0.3]},
+    "safety": {"workspace_box": {"min": [-0.5, 0.0, -0.01], "max": [0.6, 0.7, 0.6]}}
+  })");
+}
+
+std::vector<std::string> problems_of(const nlohmann::json& config) {
+  try {
+    parse_cell_config(config);
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+bool mentions(const std::vector<std::string>& problems, const std::string& text) {
+  for (const std::string& p : problems) {
+    if (p.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(CellConfig, TheExampleFilesParse) {
+  for (const char* name : {"sim-cell.json", "real-cell.json"}) {
+    const CellConfig c = load_cell_config(std::string(PUSHMOG_CELL_CONFIG_DIR) + "/" + name);
+    const TableFrame frame(c.table.to_robot);
+    EXPECT_TRUE(box_contains(c.safety.box, frame.to_base(c.home.position))) << name;
+    EXPECT_TRUE(box_contains(c.safety.box, frame.to_base({c.table.bin.x, c.table.bin.y, c.heights.carry}))) << name;
+    for (const planner::Vec2 corner : {c.table.workspace.min, c.table.workspace.max}) {
+      EXPECT_TRUE(box_contains(c.safety.box, frame.to_base({corner.x, corner.y, c.heights.table_clearance}))) << name;
+    }
+  }
+}
+
+TEST(CellConfig, DefaultsFillWhatIsNotGiven) {
+  const CellConfig c = parse_cell_config(minimal());
+  EXPECT_EQ(c.planner.input, PlanInput::image);
+  EXPECT_EQ(c.safety.on_safety_stop, SafetyStopPolicy::wait);
+  EXPECT_FALSE(c.safety.auto_unlock);
+  EXPECT_EQ(c.robot.rtde_port, 30004);
+  EXPECT_DOUBLE_EQ(c.table.to_robot.rpy[2], 0.0);
+}
+
+TEST(CellConfig, EveryMistakeIsNamedByItsPointer) {
+  nlohmann::json c = minimal();
+  c["planner"]["retires"] = 3;
+  c["speeds"] = {{"push", -1.0}};
+  c["gripper"]["speed"] = 300;
+  c["safety"]["on_safety_stop"] = "ignore";
+  c["table"]["workspace"]["max"] = {0.6};
+  c.erase("camera");
+  c["planner"]["request"] = {{"workspace", {{"min", {0, 0}}}}};
+  const auto problems = problems_of(c);
+  EXPECT_TRUE(mentions(problems, "/planner/retires: unknown key"));
+  EXPECT_TRUE(mentions(problems, "/speeds/push: must be in"));
+  EXPECT_TRUE(mentions(problems, "/gripper/speed: must be in [0, 255]"));
+  EXPECT_TRUE(mentions(problems, "/safety/on_safety_stop: must be one of \"wait\", \"stop\""));
+  EXPECT_TRUE(mentions(problems, "/table/workspace/max: must be an array of 2 numbers"));
+  EXPECT_TRUE(mentions(problems, "/camera: is required"));
+  EXPECT_TRUE(mentions(problems, "/planner/request/workspace"));
+  EXPECT_EQ(problems.size(), 7u) << ::testing::PrintToString(problems);
+}
+
+TEST(CellConfig, AnInvertedBoxOrCalibrationIsRefused) {
+  nlohmann::json c = minimal();
+  c["safety"]["workspace_box"]["min"] = {0.7, 0.0, 0.0};
+  c["gripper"]["calibration"] = {{"open_position", 240}};
+  const auto problems = problems_of(c);
+  EXPECT_TRUE(mentions(problems, "/safety/workspace_box: min must be below max"));
+  EXPECT_TRUE(mentions(problems, "/gripper/calibration: open_position < closed_position"));
+}
+
+TEST(CellConfig, AFileThatIsNotJsonIsAConfigError) {
+  EXPECT_THROW(load_cell_config("/nonexistent/cell.json"), ConfigError);
+}
+
+TEST(TableFrame, ToolPosesGoThereAndBack) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    const TableToRobot placement{{u(random), u(random), 0.2 * u(random)}, {0.1 * u(random), 0.1 * u(random), kPi * u(random)}};
+    const TableFrame frame(placement);
+    const Point3 p{u(random), u(random), std::abs(u(random))};
+    const double yaw = kPi * u(random);
+    const Vector6d pose = frame.tool_pose(p, yaw);
+    const ToolInTable back = frame.to_table(pose);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(back.position[k], p[k], 1e-9);
+    EXPECT_NEAR(std::remainder(back.jaw_yaw - yaw, 2 * kPi), 0.0, 1e-9);
+    const Point3 base = frame.to_base(p);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(pose[k], base[k], 1e-12);
+  }
+}
+
+TEST(TableFrame, TheToolPointsDownOnAFlatTable) {
+  const TableFrame frame({{0.1, -0.2, 0.05}, {0.0, 0.0, 0.3}});
+  const Vector6d pose = frame.tool_pose({0.0, 0.0, 0.1}, 0.0);
+  const Eigen::Vector3d v(pose[3], pose[4], pose[5]);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(v.norm(), v.normalized()).toRotationMatrix();
+  EXPECT_NEAR(r(2, 2), -1.0, 1e-12);                          // tool z down
+  EXPECT_NEAR(std::atan2(r(1, 0), r(0, 0)), 0.3, 1e-12);      // jaw axis along the table's x, turned by the table
+  EXPECT_NEAR(pose[2], 0.15, 1e-12);
+}
+
+TEST(JawYaw, NearestIsTheSameAxisTheShortWayWithinAHalfTurnEitherSide) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double axis = 3 * kPi * u(random);
+    const double current = kPi * u(random);
+    const double yaw = nearest_jaw_yaw(axis, current);
+    EXPECT_NEAR(std::remainder(yaw - axis, kPi), 0.0, 1e-9);
+    EXPECT_LE(std::abs(yaw), kPi + 1e-12);
+    EXPECT_LE(std::abs(yaw - current), kPi + 1e-9);
+  }
+  EXPECT_NEAR(nearest_jaw_yaw(kPi / 2 + 0.1, -kPi / 2), -kPi / 2 + 0.1, 1e-12);
+}
+
+nlohmann::json sample_objects() {
+  return nlohmann::json::parse(R"([
+    {"id": "a", "polygon": [[0.185, 0.185], [0.215, 0.185], [0.215, 0.215], [0.185, 0.215]], "height": 0.03},
+    {"id": "b", "polygon": [[0.25, 0.184], [0.282, 0.184], [0.282, 0.216], [0.25, 0.216]], "height": 0.05}])");
+}
+
+nlohmann::json sample_plan() {
+  return nlohmann::json::parse(R"({"steps": [
+    {"kind": "push", "cluster": 0, "object": "b", "start": [0.298, 0.2], "end": [0.266, 0.2],
+     "jaw_axis": 1.570796, "jaw_opening": 0.0255, "object_pose_after": {"position": [0.237, 0.2], "yaw": 0.0}},
+    {"kind": "grasp", "cluster": 0, "objects": ["a", "b"], "center": [0.22, 0.2], "jaw_axis": 0.0,
+     "jaw_opening": 0.085, "expected_count": 2}],
+    "metrics": {"clusters": 1, "expected_opt": 2.0, "planning_ms": 0.4}})");
+}
+
+TEST(PlanView, ReadsTheContractsStepsAndObjects) {
+  const PlanView plan = read_plan(sample_plan(), sample_objects());
+  ASSERT_EQ(plan.steps.size(), 2u);
+  EXPECT_NEAR(plan.object("a").centroid.x, 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(plan.tallest(), 0.05);
+  EXPECT_EQ(plan.first_trip().size(), 2u);
+  EXPECT_EQ(std::get<GraspMove>(plan.steps[1]).expected_count, 2);
+}
+
+TEST(PlanView, ABadAnswerNamesWhereItIsWrong) {
+  nlohmann::json plan = sample_plan();
+  plan["steps"][1]["objects"] = {"a", "z"};
+  EXPECT_THROW(read_plan(plan, sample_objects()), PlanFormatError);
+  plan = sample_plan();
+  plan["steps"][0].erase("end");
+  try {
+    read_plan(plan, sample_objects());
+    FAIL();
+  } catch (const PlanFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("/steps/0/end"), std::string::npos) << e.what();
+  }
+  plan = sample_plan();
+  plan["steps"].erase(1);
+  EXPECT_THROW(read_plan(plan, sample_objects()), PlanFormatError);  // objects but no grasp
+}
+
+TEST(TripActions, ThePapersFivePushStepsAndSixGraspSteps) {
+  const CellConfig config = parse_cell_config(minimal());
+  const PlanView plan = read_plan(sample_plan(), sample_objects());
+  const double approach = approach_height(config, plan);
+  EXPECT_DOUBLE_EQ(approach, std::max(config.heights.approach, 0.05 + config.heights.clearance));
+  JawState jaw{0.0};
+  const auto push = push_actions(config, std::get<PushMove>(plan.steps[0]), 0.05, approach, jaw);
+  ASSERT_EQ(push.size(), 5u);
+  EXPECT_EQ(push[0].kind, CellAction::Kind::open);
+  EXPECT_DOUBLE_EQ(push[0].opening, 0.0255);
+  // The pads' centre at the object's mid-height.
+  EXPECT_NEAR(push[2].position[2] + 0.5 * config.heights.pad_height, 0.025, 1e-12);
+  EXPECT_DOUBLE_EQ(push[3].position[0], 0.266);
+  EXPECT_DOUBLE_EQ(push[3].speed, config.speeds.push);
+  EXPECT_DOUBLE_EQ(push[4].position[2], approach);
+  EXPECT_NEAR(std::abs(push[1].jaw_yaw), kPi / 2, 1e-6);
+
+  const auto grasp = grasp_actions(config, std::get<GraspMove>(plan.steps[1]), approach, jaw);
+  ASSERT_EQ(grasp.size(), 7u);
+  EXPECT_EQ(grasp[1].kind, CellAction::Kind::open);
+  EXPECT_DOUBLE_EQ(grasp[2].position[2], config.heights.table_clearance);
+  EXPECT_EQ(grasp[3].kind, CellAction::Kind::close);
+  EXPECT_DOUBLE_EQ(grasp[4].position[2], config.heights.lift);
+  EXPECT_DOUBLE_EQ(grasp[5].position[0], config.table.bin.x);
+  EXPECT_DOUBLE_EQ(grasp[5].position[2], config.heights.carry);
+  EXPECT_EQ(grasp[6].kind, CellAction::Kind::release);
+  // A low object lowers the pads to the table clearance, never below.
+  const auto low = push_actions(config, std::get<PushMove>(plan.steps[0]), 0.01, approach, jaw);
+  EXPECT_DOUBLE_EQ(low[2].position[2], config.heights.table_clearance);
+}
+
+TEST(TripActions, APlansActionsAreEveryTripAndHomeAfterEach) {
+  const CellConfig config = parse_cell_config(minimal());
+  const PlanView plan = read_plan(sample_plan(), sample_objects());
+  JawState jaw{0.0};
+  const auto actions = plan_actions(config, plan, jaw);
+  ASSERT_EQ(actions.size(), 5u + 7u + 1u);
+  EXPECT_EQ(actions.back().label, "home");
+  const TableFrame frame(config.table.to_robot);
+  const auto j = action_json(actions[3], frame);
+  EXPECT_EQ(j["action"], "move");
+  EXPECT_EQ(j["tcp_pose"].size(), 6u);
+}
+
+}  // namespace
+}  // namespace pushmog::cell
