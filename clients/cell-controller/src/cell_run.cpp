@@ -46,6 +46,8 @@ CellRun::CellRun(const CellConfig& config, CellDevices devices, RunReport& repor
   approach_z_ = config.heights.approach;
 }
 
+int CellRun::current_trip() const { return summary_.trips + (pending_ && pending_->trip == 0 ? 1 : 0); }
+
 void CellRun::report(std::string_view event, const nlohmann::ordered_json& fields) {
   report_.event(event, fields, devices_.clock.now());
 }
@@ -54,7 +56,7 @@ void CellRun::report_fault(const CellFault& fault, std::string_view resolution) 
   report("fault", {{"kind", to_string(fault.kind())},
                    {"message", fault.what()},
                    {"during", current_action_},
-                   {"trip", summary_.trips + (pending_ && pending_->trip == 0 ? 1 : 0)},
+                   {"trip", current_trip()},
                    {"resolution", resolution}});
 }
 
@@ -147,12 +149,17 @@ PlannedTable CellRun::plan_with_retries(const drivers::camera::Frame& frame) {
   }
 }
 
-void CellRun::settle(int on_table_now) {
+void CellRun::settle(int on_table_now, bool in_gripper) {
   summary_.on_table = on_table_now;
   if (!pending_) return;
   const PendingTrip trip = *pending_;
   pending_.reset();
   const int removed = std::max(trip.before - on_table_now, 0);
+  if (in_gripper) {
+    summary_.in_gripper += removed;
+    report("in_gripper", {{"trip", trip.trip}, {"objects", removed}});
+    return;
+  }
   const int transported = trip.held ? removed : 0;
   summary_.transported += transported;
   summary_.lost += removed - transported;
@@ -225,6 +232,9 @@ GripOutcome CellRun::execute(const CellAction& action) {
     throw CellFault(FaultKind::interrupted, "stop requested before " + action.label);
   }
   current_action_ = action.label;
+  nlohmann::ordered_json line = action_json(action, frame_);
+  line["trip"] = current_trip();
+  report("action", line);
   const auto start = devices_.clock.now();
   GripOutcome outcome;
   switch (action.kind) {
@@ -343,9 +353,15 @@ void CellRun::retreat() {
 
 void CellRun::final_count() {
   if (!pending_) return;
+  current_action_ = "final count";
+  bool holding = false;
   try {
-    current_action_ = "final count";
-    settle(static_cast<int>(devices_.counter.count(devices_.camera.capture())));
+    holding = devices_.gripper.holding();
+  } catch (const CellFault& e) {
+    report("gripper_unknown", {{"message", e.what()}, {"assumed", "holding nothing"}});
+  }
+  try {
+    settle(static_cast<int>(devices_.counter.count(devices_.camera.capture())), holding);
   } catch (const std::exception& e) {
     // Which of the objects the trip started with are still on the table no image can say.
     report("unaccounted", {{"trip", pending_->trip}, {"objects", pending_->before}, {"reason", e.what()}});
@@ -369,6 +385,7 @@ RunSummary CellRun::finish(RunEnd end, std::string reason) {
                      {"transported", summary_.transported},
                      {"on_table", summary_.on_table},
                      {"lost", summary_.lost},
+                     {"in_gripper", summary_.in_gripper},
                      {"unaccounted", summary_.unaccounted},
                      {"opt", summary_.opt()},
                      {"expected_transported", summary_.expected_transported},

@@ -15,7 +15,7 @@ add_library(pushmog_sim_cell STATIC
 target_include_directories(pushmog_sim_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushmog_sim_cell
   PUBLIC pushmog_sim_rtde pushmog_sim_program pushmog_sim_dashboard pushmog_sim_gripper pushmog_sim_camera_endpoint
-         pushmog_planner nlohmann_json::nlohmann_json Threads::Threads
+         pushmog_sim_physics pushmog_planner nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::HTTPLIB pushmog_dashboard)
 
 add_executable(pushmog-sim src/main.cpp)

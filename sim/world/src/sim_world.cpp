@@ -225,6 +225,7 @@ void SimWorld::settle_hand() {
 void SimWorld::ramp_pads(double target_opening) {
   const double offset = 0.5 * target_opening + 0.5 * gripper_.pad_thickness;
   const std::array<double, 2> target = {-offset, offset};
+  hand_reference_velocity_ = {};  // the hand holds still while the jaw works
   if (in_free_space(hand_reference_[2])) {
     pad_reference_ = target;
     place_hand();
@@ -268,6 +269,30 @@ void SimWorld::close_jaws() { ramp_pads(0.0); }
 void SimWorld::wait(double seconds) {
   const auto ticks = static_cast<long>(std::ceil(seconds / model_->opt.timestep));
   for (long k = 0; k < ticks; ++k) step();
+}
+
+void SimWorld::set_hand_pose(Vec3 position, double yaw) {
+  hand_reference_ = {position.x, position.y, position.z, yaw};
+  for (std::size_t k = 0; k < pad_servos_.size(); ++k) pad_reference_[k] = data_->qpos[pad_servos_[k].joint_qpos];
+  place_hand();
+}
+
+void SimWorld::drive_hand(Vec3 target, double yaw, double duration) {
+  if (!(duration > 0.0)) return;
+  const double dt = model_->opt.timestep;
+  const std::array<double, 4> start = hand_reference_;
+  const std::array<double, 4> end = {target.x, target.y, target.z, yaw};
+  // Steps that would end within a rounding error of the duration's end belong to this call.
+  const double available = undriven_time_ + duration + 1e-9 * dt;
+  const auto ticks = static_cast<long>(std::floor(available / dt));
+  for (std::size_t a = 0; a < 4; ++a) hand_reference_velocity_[a] = (end[a] - start[a]) / duration;
+  for (long k = 1; k <= ticks; ++k) {
+    const double fraction = std::min(1.0, (static_cast<double>(k) * dt - undriven_time_) / duration);
+    for (std::size_t a = 0; a < 4; ++a) hand_reference_[a] = start[a] + fraction * (end[a] - start[a]);
+    step();
+  }
+  undriven_time_ = std::max(0.0, undriven_time_ + duration - static_cast<double>(ticks) * dt);
+  hand_reference_ = end;
 }
 
 double SimWorld::transit_height() const {

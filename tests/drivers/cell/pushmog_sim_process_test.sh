@@ -15,7 +15,7 @@ trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; echo "--- stderr:" >&2; cat "$dir/err" >&2 || true; exit 1; }
 
 "$sim" --rtde-port 0 --dashboard-port 0 --secondary-port 0 --realtime-port 0 --gripper-tcp-port 0 \
-       --camera-port 0 --control-port 0 --objects 5 --seed 3 >"$dir/out" 2>"$dir/err" &
+       --camera-port 0 --control-port 0 --world kinematic --objects 5 --seed 3 >"$dir/out" 2>"$dir/err" &
 pid=$!
 for _ in $(seq 1 200); do
   grep -qx ready "$dir/out" && break
@@ -75,7 +75,7 @@ pid=""
 
 # Faults by flag: at the start, and one scheduled.
 "$sim" --rtde-port 0 --dashboard-port 0 --secondary-port 0 --realtime-port 0 --gripper-tcp-port 0 \
-       --camera-port 0 --control-port 0 --objects 3 --quiet --fieldbus --rtde-delay-ms 10 --gripper-silent \
+       --camera-port 0 --control-port 0 --world kinematic --objects 3 --quiet --fieldbus --rtde-delay-ms 10 --gripper-silent \
        --fault protective-stop@0.2s >"$dir/out" 2>"$dir/err" &
 pid=$!
 for _ in $(seq 1 200); do

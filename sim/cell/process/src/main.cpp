@@ -1,12 +1,14 @@
 // pushmog-sim: the whole simulated cell in one process on loopback (sim/README.md, "The
 // simulated cell"). Prints one `name=address` line per service on stdout, then `ready`; logs go
-// to stderr. SIGINT / SIGTERM stop it cleanly (exit 0).
+// to stderr. SIGINT / SIGTERM stop it cleanly (exit 0). --world physics (the default) puts the
+// MuJoCo world behind the arm, the gripper and the camera; --world kinematic leaves it out.
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <fstream>
@@ -55,6 +57,28 @@ pushmog::drivers::ur::RtdeControllerVersion parse_version(const std::string& tex
   }
   if (parts[0] != 3 && parts[0] != 5) throw std::invalid_argument("--controller-version: major 3 (CB3) or 5 (e-Series)");
   return {parts[0], parts[1], parts[2], parts[3]};
+}
+
+// --table-pose x,y,z,yaw: four numbers, metres and radians.
+pushmog::sim::cell::TablePlacement parse_table_pose(const std::string& text) {
+  double v[4] = {0.0, 0.0, 0.0, 0.0};
+  std::size_t start = 0;
+  for (int i = 0; i < 4; ++i) {
+    const std::size_t comma = i < 3 ? text.find(',', start) : text.size();
+    if (comma == std::string::npos) throw std::invalid_argument("--table-pose " + text + ": expected x,y,z,yaw");
+    const std::string piece = text.substr(start, comma - start);
+    std::size_t used = 0;
+    try {
+      v[i] = std::stod(piece, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (piece.empty() || used != piece.size() || !std::isfinite(v[i])) {
+      throw std::invalid_argument("--table-pose " + text + ": expected x,y,z,yaw (m, m, m, rad)");
+    }
+    start = comma + 1;
+  }
+  return {v[0], v[1], v[2], v[3]};
 }
 
 // Injects the --fault NAME@DELAY ones when their time comes.
@@ -110,6 +134,8 @@ int main(int argc, char** argv) {
   std::uint16_t control_port = cell::default_ports::kControl;
   bool no_control = false;
   std::string scene_file;
+  std::string world = "physics";
+  std::string table_pose;
   int objects = options.generated_scene.objects;
   std::uint64_t seed = options.generated_scene.seed;
   std::string version = "5.12.2.0";
@@ -132,7 +158,13 @@ int main(int argc, char** argv) {
   app.add_option("--camera-port", options.camera_port, "Camera snapshot HTTP port")->capture_default_str();
   app.add_option("--control-port", control_port, "Fault control endpoint HTTP port")->capture_default_str();
   app.add_flag("--no-control", no_control, "No fault control endpoint");
-  app.add_option("--scene", scene_file, "Scene JSON file (a /plan request body) the camera shows")
+  app.add_option("--world", world, "physics: the MuJoCo world behind the arm, gripper and camera; kinematic: none")
+      ->type_name("physics|kinematic")
+      ->capture_default_str();
+  app.add_option("--table-pose", table_pose,
+                 "The table frame's origin and yaw in the robot base frame: x,y,z,yaw (m, rad); default -0.35,0.25,0,0")
+      ->type_name("X,Y,Z,YAW");
+  app.add_option("--scene", scene_file, "Scene JSON file (a /plan request body) on the table and in the camera")
       ->check(CLI::ExistingFile);
   app.add_option("--objects", objects, "Objects of the generated scene (without --scene)")
       ->check(CLI::Range(1, 200))
@@ -174,7 +206,24 @@ int main(int argc, char** argv) {
     if (object_mm > 0.0) options.gripper_object_width_m = object_mm / 1000.0;
     options.generated_scene.objects = objects;
     options.generated_scene.seed = seed;
-    if (!scene_file.empty()) options.scene = pushmog::api::parse_scene_request_text(read_file(scene_file)).scene;
+    pushmog::planner::Gripper gripper;
+    if (!scene_file.empty()) {
+      const pushmog::api::SceneRequest request = pushmog::api::parse_scene_request_text(read_file(scene_file));
+      options.scene = request.scene;
+      gripper = request.options.gripper;
+    }
+    if (world != "physics" && world != "kinematic") {
+      throw std::invalid_argument("--world " + world + ": physics or kinematic");
+    }
+    if (world == "physics") {
+      if (object_mm > 0.0) throw std::invalid_argument("--gripper-object-mm needs --world kinematic");
+      cell::SimulatedCellPhysics physics;
+      physics.gripper = gripper;
+      if (!table_pose.empty()) physics.table = parse_table_pose(table_pose);
+      options.physics = physics;
+    } else if (!table_pose.empty()) {
+      throw std::invalid_argument("--table-pose needs --world physics");
+    }
     if (fieldbus) options.initial_faults.emplace_back("rtde-fieldbus", nlohmann::json::object());
     if (rtde_delay_ms > 0) options.initial_faults.emplace_back("rtde-slow", nlohmann::json{{"ms", rtde_delay_ms}});
     if (gripper_silent) options.initial_faults.emplace_back("gripper-silent", nlohmann::json::object());

@@ -10,6 +10,9 @@
 #include "pushmog/drivers/ur/dashboard_modes.hpp"
 #include "pushmog/sim/cell/fault_endpoint.hpp"
 #include "pushmog/sim/cell/modes_bridge.hpp"
+#include "pushmog/sim/cell/physics_arm.hpp"
+#include "pushmog/sim/cell/physics_gripper_backend.hpp"
+#include "pushmog/sim/cell/world_frame_provider.hpp"
 #include "pushmog/sim/robotiq/backend.hpp"
 
 namespace pushmog::sim::cell {
@@ -83,7 +86,22 @@ SimulatedCell::SimulatedCell(SimulatedCellOptions options) : options_(std::move(
   ModesSnapshot initial_modes;
   initial_modes.robot_mode = initial.robot_mode;
   modes_ = std::make_shared<ControllerModes>(options_.protective_stop_hold, initial_modes);
-  arm_ = std::make_shared<program::KinematicArm>(options_.arm);
+  if (options_.physics && options_.gripper_object_width_m) {
+    throw std::invalid_argument("a fixed gripper object and the physics world exclude each other");
+  }
+  const planner::Scene scene = options_.scene ? *options_.scene : planner::generate_scene(options_.generated_scene);
+  if (options_.physics) {
+    const SimulatedCellPhysics& p = *options_.physics;
+    physics_ = std::make_shared<PhysicsTable>(scene, PhysicsTableOptions{p.params, p.gripper, p.bin_half_size});
+    program::KinematicArmOptions arm_options = options_.arm;
+    arm_options.initial_q = home_joints(p.table, p.home, arm_options.dh);
+    auto arm = std::make_shared<PhysicsArm>(physics_, p.table, arm_options);
+    kinematic_arm_ = arm->kinematic_arm();
+    arm_ = std::move(arm);
+  } else {
+    kinematic_arm_ = std::make_shared<program::KinematicArm>(options_.arm);
+    arm_ = kinematic_arm_;
+  }
 
   program::ControlProgramOptions program_options;
   program_options.cycle_frequency = e_series ? 500.0 : 125.0;
@@ -128,13 +146,18 @@ SimulatedCell::SimulatedCell(SimulatedCellOptions options) : options_(std::move(
   gripper_options.model = options_.gripper_model;
   gripper_options.slave_id = options_.gripper_slave_id;
   gripper_options.tcp_port = options_.gripper_tcp_port;
-  if (options_.gripper_object_width_m) {
+  if (physics_) {
+    gripper_options.backend = std::make_shared<PhysicsGripperBackend>(physics_);
+  } else if (options_.gripper_object_width_m) {
     gripper_options.backend = std::make_shared<robotiq::FixedObjectBackend>(*options_.gripper_object_width_m);
   }
   gripper_ = std::make_unique<robotiq::SimulatedGripper>(gripper_options);
 
-  planner::Scene scene = options_.scene ? *options_.scene : planner::generate_scene(options_.generated_scene);
-  frames_ = std::make_shared<SceneFrameProvider>(std::move(scene), options_.render);
+  if (physics_) {
+    frames_ = std::make_shared<WorldFrameProvider>(physics_, options_.render);
+  } else {
+    frames_ = std::make_shared<SceneFrameProvider>(scene, options_.render);
+  }
   SnapshotEndpointConfig camera_config;
   camera_config.host = options_.host;
   camera_config.port = options_.camera_port;
@@ -361,6 +384,7 @@ json SimulatedCell::state() const {
   }
   out["services"] = services;
   out["faults"] = faults()["active"];
+  if (physics_) out["world"] = summary_json(physics_->summary());
   return out;
 }
 

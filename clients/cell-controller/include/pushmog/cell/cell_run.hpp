@@ -9,7 +9,7 @@
 // Objects are accounted for by counting the table before and after each trip: what left the
 // table while the gripper held something at the bin was transported, what left otherwise was
 // lost. The summary's unaccounted is what no image could settle, so that always
-// objects_initial = transported + lost + on_table + unaccounted.
+// objects_initial = transported + lost + on_table + in_gripper + unaccounted.
 #pragma once
 
 #include <atomic>
@@ -46,6 +46,7 @@ struct RunSummary {
   int transported = 0;
   int on_table = 0;  // at the last image
   int lost = 0;
+  int in_gripper = 0;  // held by the gripper when the run stopped
   int unaccounted = 0;
   int expected_transported = 0;  // the plans' expected counts of the grasps made
   int pushes = 0;
@@ -73,11 +74,15 @@ class CellRun {
   GripOutcome execute(const CellAction& action);
   drivers::camera::Frame capture();
   PlannedTable plan_with_retries(const drivers::camera::Frame& frame);
-  void settle(int on_table_now);
+  // Closes the pending trip's books once the table has been counted again; `in_gripper`: what
+  // left the table is in the closed gripper (a run stopped mid-trip).
+  void settle(int on_table_now, bool in_gripper = false);
   bool recover(const CellFault& fault);
   bool wait_for_operator(FaultKind kind);
   void retreat();
   void final_count();
+  // The trip under way: the one being executed, or the last made when none is.
+  int current_trip() const;
   void report(std::string_view event, const nlohmann::ordered_json& fields);
   void report_fault(const CellFault& fault, std::string_view resolution);
   RunSummary finish(RunEnd end, std::string reason);

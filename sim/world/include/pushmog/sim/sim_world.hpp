@@ -74,11 +74,25 @@ class SimWorld {
   // for set_opening() there.
   void move_hand(Vec3 target, double yaw, double speed);
   // Pads move at the jaw speed to `opening` (clamped to the stroke), then the jaw waits for them.
+  // The hand holds still at its reference meanwhile (as after every move).
   void set_opening(double opening);
   // Pads close at the jaw speed toward fully closed, pressing with at most the force limit on
   // whatever they meet; returns once the pads have stopped and keeps squeezing afterwards.
   void close_jaws();
   void wait(double seconds);
+
+  // For an outside controller that streams the hand's path (the simulated cell's arm), one
+  // control cycle at a time:
+  // Puts the hand at rest at the pose at once, the pads where they are (a starting pose).
+  void set_hand_pose(Vec3 position, double yaw);
+  // The hand's references run along a straight line from where they are to `target` over
+  // `duration` seconds, fed the line's velocity, and the world steps meanwhile. Whatever part
+  // of the duration is shorter than a timestep is carried to the next call, so that the world's
+  // time stays within one timestep of the sum of the durations. The velocity references stay
+  // at the line's velocity afterwards (the path is expected to go on); a call with the target
+  // where the hand already is holds it still. Throws SimulationError.
+  void drive_hand(Vec3 target, double yaw, double duration);
+
   // Height for moves in free space: the pads' bottoms clear everything on the table.
   double transit_height() const;
 
@@ -123,6 +137,7 @@ class SimWorld {
   std::array<double, 4> hand_reference_{};
   std::array<double, 4> hand_reference_velocity_{};
   std::array<double, 2> pad_reference_{};
+  double undriven_time_ = 0.0;  // drive_hand()'s carry: less than one timestep
   std::uint64_t steps_ = 0;
 };
 

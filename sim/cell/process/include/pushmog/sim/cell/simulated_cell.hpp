@@ -3,6 +3,8 @@
 // on a kinematic UR5), the Robotiq 2F-85 (Modbus RTU on a pty, Modbus TCP), the camera's
 // snapshot endpoint, the bridge that keeps the Dashboard's and RTDE's stories one, and an
 // optional HTTP control endpoint for fault injection (fault_endpoint.hpp). Loopback only.
+// With the physics block set, the MuJoCo world (physics_table.hpp) stands behind the arm's tool,
+// the fingers and the camera: what the controller does moves real simulated objects.
 //
 // Fault names (the control endpoint's and --fault's; sim/README.md documents each):
 //   rtde-drop, rtde-stall, rtde-slow {ms}, rtde-fieldbus, protective-stop, emergency-stop
@@ -26,14 +28,19 @@
 #include "pushmog/drivers/ur/rtde_packages.hpp"
 #include "pushmog/planner/scene.hpp"
 #include "pushmog/planner/scene_generator.hpp"
+#include "pushmog/sim/cell/cell_layout.hpp"
 #include "pushmog/sim/cell/controller_modes.hpp"
 #include "pushmog/sim/cell/dashboard_server.hpp"
 #include "pushmog/sim/cell/frame_provider.hpp"
+#include "pushmog/sim/cell/physics_table.hpp"
+#include "pushmog/sim/cell/table_placement.hpp"
 #include "pushmog/sim/cell/snapshot_endpoint.hpp"
 #include "pushmog/sim/program/control_program_emulator.hpp"
+#include "pushmog/sim/program/arm_backend.hpp"
 #include "pushmog/sim/program/kinematic_arm.hpp"
 #include "pushmog/sim/program/script_port_server.hpp"
 #include "pushmog/sim/robotiq/simulated_gripper.hpp"
+#include "pushmog/sim/physics_params.hpp"
 #include "pushmog/sim/scene_renderer.hpp"
 #include "pushmog/sim/ur/controller_state.hpp"
 #include "pushmog/sim/ur/rtde_server.hpp"
@@ -68,6 +75,17 @@ inline constexpr std::uint16_t kCamera = 8081;
 inline constexpr std::uint16_t kControl = 8090;
 }  // namespace default_ports
 
+// The physics world behind the cell (issue 7): built from the cell's scene.
+struct SimulatedCellPhysics {
+  PhysicsParams params;
+  planner::Gripper gripper;
+  TablePlacement table = kDefaultTablePlacement;
+  // The arm starts at rest with its TCP here (table frame); its joints come from the inverse
+  // kinematics (home_joints), in place of SimulatedCellOptions::arm's initial_q.
+  TableTcp home = kDefaultHome;
+  double bin_half_size = 0.1;  // PhysicsTableOptions::bin_half_size
+};
+
 struct SimulatedCellOptions {
   std::string host = "127.0.0.1";
   std::uint16_t rtde_port = 0;
@@ -92,12 +110,17 @@ struct SimulatedCellOptions {
   int gripper_slave_id = 9;
   robotiq::GripperModelOptions gripper_model;
   // A rigid object of this width between the pads (closing stops on it, gOBJ 2); none: empty.
+  // Not with physics, whose pads meet the world's objects.
   std::optional<double> gripper_object_width_m;
 
-  // The scene the camera sees; none: planner::generate_scene(generated_scene).
+  // The scene the camera sees (and the physics world holds); none:
+  // planner::generate_scene(generated_scene).
   std::optional<planner::Scene> scene;
   planner::SceneGeneratorParams generated_scene{};
   RenderSettings render;
+  // None: the kinematic cell (the arm moves nothing, the gripper holds gripper_object_width_m,
+  // the camera shows the scene as it was).
+  std::optional<SimulatedCellPhysics> physics;
 
   // Faults in place from the start (names and parameters as inject_fault).
   std::vector<std::pair<std::string, nlohmann::json>> initial_faults;
@@ -142,20 +165,25 @@ class SimulatedCell {
   // {"active": {name: params, ...}, "known": [names]}
   nlohmann::json faults() const;
   // Everything a test script wants to look at: modes, the streamed controller state, the
-  // program, the gripper, the services.
+  // program, the gripper, the services, and with physics the world (summary_json).
   nlohmann::json state() const;
   static const std::vector<std::string>& fault_names();
 
   // The parts, for tests and for the next issues (sim/world behind the arm and the jaws).
   const std::shared_ptr<ur::ControllerState>& controller_state() const { return state_; }
   const std::shared_ptr<ControllerModes>& modes() const { return modes_; }
-  const std::shared_ptr<program::KinematicArm>& arm() const { return arm_; }
+  // The control program's arm: the kinematic arm itself, or with physics the PhysicsArm
+  // around it.
+  const std::shared_ptr<program::ArmBackend>& arm() const { return arm_; }
+  const std::shared_ptr<program::KinematicArm>& kinematic_arm() const { return kinematic_arm_; }
+  // Null without physics.
+  const std::shared_ptr<PhysicsTable>& physics() const { return physics_; }
   const std::shared_ptr<program::ControlProgramEmulator>& emulator() const { return emulator_; }
   ur::RtdeServer& rtde() { return *rtde_; }
   DashboardServer& dashboard() { return *dashboard_; }
   robotiq::SimulatedGripper& gripper() { return *gripper_; }
   SnapshotEndpoint& camera() { return *camera_; }
-  const std::shared_ptr<SceneFrameProvider>& frame_provider() const { return frames_; }
+  const std::shared_ptr<FrameProvider>& frame_provider() const { return frames_; }
   ModesBridge& bridge() { return *bridge_; }
 
  private:
@@ -164,7 +192,9 @@ class SimulatedCell {
   SimulatedCellOptions options_;
   std::shared_ptr<ur::ControllerState> state_;
   std::shared_ptr<ControllerModes> modes_;
-  std::shared_ptr<program::KinematicArm> arm_;
+  std::shared_ptr<PhysicsTable> physics_;
+  std::shared_ptr<program::KinematicArm> kinematic_arm_;
+  std::shared_ptr<program::ArmBackend> arm_;
   std::shared_ptr<program::ControlProgramEmulator> emulator_;
   std::unique_ptr<ur::RtdeServer> rtde_;
   std::unique_ptr<program::ScriptPortServer> secondary_;
@@ -172,7 +202,7 @@ class SimulatedCell {
   std::unique_ptr<DashboardServer> dashboard_;
   std::unique_ptr<ModesBridge> bridge_;
   std::unique_ptr<robotiq::SimulatedGripper> gripper_;
-  std::shared_ptr<SceneFrameProvider> frames_;
+  std::shared_ptr<FrameProvider> frames_;
   std::unique_ptr<SnapshotEndpoint> camera_;
   std::unique_ptr<ControlEndpoint> control_;
 

@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# The whole stack end to end: pushmog-server, pushmog-sim with the MuJoCo world, and pushmog-cell
+# driving the simulated UR5 over RTDE and the Robotiq gripper over Modbus RTU on a pty, with the
+# camera's images perceived by the service. One scenario per run:
+#
+#   clear            a 10-object table cleared; OpT above 1
+#   rtde-drop        RTDE drops mid-push, comes back: the controller reconnects and clears
+#   protective-stop  a protective stop mid-grasp; the operator unlocks it: the trip is finished
+#   planner-down     the service dies after a trip and comes back within the retries
+#   planner-gone     the service dies and stays dead: a safe stop, the last trip counted locally
+#   camera-failure   the camera fails for a while within the retries
+#   gripper-fault    a gripper fault mid-grasp: a safe stop naming the decoded fault
+#
+# Each ends in its documented state and the report's books agree with the simulated world's.
+# Usage: cell_e2e_test.sh SCENARIO SERVER SIM CELL CLI CONFIG_TEMPLATE
+scenario=$1
+shift
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh" "$@"
+
+objects=6
+[[ $scenario == clear ]] && objects=10
+make_scene "$objects" "${PUSHMOG_E2E_SEED:-4}" 0.36 0.26
+start_server
+start_sim --quiet
+make_config '.planner.retries = 3 | .planner.retry_delay_s = 0.5 | .camera.retries = 4 | .camera.retry_delay_s = 0.5
+             | .run.reconnect_delay_s = 1.0 | .run.arm_reconnects = 4'
+start_cell
+
+case $scenario in
+  clear)
+    wait_cell 600
+    check_eq "exit status: cleared" 0 "$CELL_STATUS"
+    check_eq "end" '"cleared"' "$(summary | jq '.end')"
+    check_eq "nothing left on the table" 0 "$(summary | jq '.on_table')"
+    check "OpT above 1" jq -e 'select(.event == "summary") | .opt > 1' "$REPORT"
+    check "no faults" jq -e 'select(.event == "summary") | .faults == 0' "$REPORT"
+    summary
+    ;;
+  rtde-drop)
+    wait_for_action "push: 4 push"
+    fault rtde-drop
+    sleep 2
+    clear_fault rtde-drop
+    wait_cell 600
+    check_eq "exit status: cleared" 0 "$CELL_STATUS"
+    check "the drop was reported" jq -e 'select(.event == "fault" and .kind == "arm_connection")' "$REPORT"
+    check "it was mid-push" jq -e 'select(.event == "fault" and (.during | startswith("push")))' "$REPORT"
+    ;;
+  protective-stop)
+    wait_for_action "grasp: 5 lift"
+    fault protective-stop
+    wait_for_event '.event == "fault" and .kind == "protective_stop"' 30
+    # The controller waits for the operator: the arm stays where it stopped, nothing unlocks.
+    sleep 1
+    check "still stopped" bash -c "curl -fsS '$CONTROL_URL/state' | jq -e '.modes.safety_mode == \"PROTECTIVE_STOP\"'"
+    clear_fault protective-stop
+    wait_cell 600
+    check_eq "exit status: cleared" 0 "$CELL_STATUS"
+    check "resumed after the operator" jq -e 'select(.event == "resumed")' "$REPORT"
+    check "during the lift" jq -e 'select(.event == "fault" and .during == "grasp: 5 lift")' "$REPORT"
+    ;;
+  planner-down)
+    wait_for_event '.event == "trip"' 300
+    port=$SERVER_PORT
+    stop_server
+    sleep 1
+    start_server "$port"
+    wait_cell 600
+    check_eq "exit status: cleared" 0 "$CELL_STATUS"
+    check "the outage was retried" jq -e 'select(.event == "fault" and .kind == "planner" and .resolution == "retry")' \
+      "$REPORT"
+    ;;
+  planner-gone)
+    wait_for_action "grasp: 6 release"
+    stop_server
+    wait_cell 120
+    check_eq "exit status: stopped" 2 "$CELL_STATUS"
+    check_eq "end" '"stopped"' "$(summary | jq '.end')"
+    check "the reason is the planner" jq -e 'select(.event == "summary") | .reason | startswith("planner")' "$REPORT"
+    ;;
+  camera-failure)
+    wait_for_event '.event == "trip"' 300
+    fault camera-fail
+    wait_for_event '.event == "fault" and .kind == "camera"' 60
+    sleep 1
+    clear_fault camera-fail
+    wait_cell 600
+    check_eq "exit status: cleared" 0 "$CELL_STATUS"
+    check "the failure was retried" jq -e 'select(.event == "fault" and .kind == "camera" and .resolution == "retry")' \
+      "$REPORT"
+    ;;
+  gripper-fault)
+    wait_for_action "grasp: 2 open"
+    fault gripper-fault '{"code": 14}'
+    wait_cell 120
+    check_eq "exit status: stopped" 2 "$CELL_STATUS"
+    check "the decoded fault is the reason" jq -e 'select(.event == "summary") | .reason | test("gripper")' "$REPORT"
+    first=$(sim_state | jq -c '.controller.actual_tcp_pose')
+    sleep 0.5
+    check_eq "the arm is at rest" "$first" "$(sim_state | jq -c '.controller.actual_tcp_pose')"
+    ;;
+  *)
+    die "unknown scenario $scenario"
+    ;;
+esac
+
+check "every line is JSON with an event" jq -e -s 'all(.[]; has("event") and has("t"))' "$REPORT"
+check_eq "the summary is last" '"summary"' "$(tail -n 1 "$REPORT" | jq '.event')"
+check_books
+finish
