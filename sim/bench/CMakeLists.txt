@@ -15,6 +15,6 @@ target_include_directories(pushmog_sim_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(pushmog_sim_bench PUBLIC pushmog_sim_world nlohmann_json::nlohmann_json)
 
 add_executable(pushmog-bench main.cpp)
-target_link_libraries(pushmog-bench PRIVATE pushmog_sim_bench CLI11::CLI11)
+target_link_libraries(pushmog-bench PRIVATE pushmog_sim_bench pushmog_api CLI11::CLI11)
 target_compile_definitions(pushmog-bench PRIVATE
   PUSHMOG_OBJECT_SET="${PROJECT_SOURCE_DIR}/tests/data/object_set.json")

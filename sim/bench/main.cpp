@@ -5,12 +5,14 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "pushmog/api/scene_request.hpp"
 #include "pushmog/bench/bench_run.hpp"
 #include "pushmog/bench/progress_bar.hpp"
 #include "pushmog/bench/report_json.hpp"
@@ -60,6 +62,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--json", json_path, "Write every result and per-step record to this file");
   app.add_option("--frames", frames_dir, "Write a top-down SVG per step into this directory");
+  std::vector<std::string> scene_files;
+  app.add_option("--scene", scene_files, "Scene JSON files (as pushmog scene generate writes them) instead of placed ones");
   app.add_option("--object-set", object_set, "Object set JSON")->capture_default_str();
   app.add_option("--trip-seconds", config.cycle.trip_seconds, "Cycle-time model: one grasp attempt with its bin trip")
       ->capture_default_str()
@@ -81,6 +85,17 @@ int main(int argc, char** argv) {
     config.policies = policies_named(policy);
     config.object_set = bench::load_object_set(object_set);
     if (!frames_dir.empty()) config.frames = frames_dir;
+    for (const std::string& file : scene_files) {
+      std::ifstream in(file);
+      if (!in) throw std::invalid_argument("--scene " + file + ": cannot be read");
+      std::ostringstream text;
+      text << in.rdbuf();
+      config.given_scenes.push_back(pushmog::api::parse_scene_request_text(text.str()).scene);
+    }
+    if (!config.given_scenes.empty()) {
+      config.scenes = static_cast<int>(config.given_scenes.size());
+      config.objects = static_cast<int>(config.given_scenes.front().objects.size());
+    }
     physics.validate();
 
     const auto started = std::chrono::steady_clock::now();

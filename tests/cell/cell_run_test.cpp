@@ -81,7 +81,7 @@ struct Story {
 };
 
 void expect_all_accounted(const RunSummary& s) {
-  EXPECT_EQ(s.objects_initial, s.transported + s.lost + s.on_table + s.unaccounted);
+  EXPECT_EQ(s.objects_initial, s.transported + s.lost + s.on_table + s.in_gripper + s.unaccounted);
 }
 
 TEST(CellRun, ClearsTheTableInPairs) {
@@ -100,6 +100,10 @@ TEST(CellRun, ClearsTheTableInPairs) {
     }
     EXPECT_EQ(story.lines().back()["event"], "summary");
     EXPECT_EQ(story.events("trip").size(), static_cast<std::size_t>(s.trips));
+    // One line per action, each before it is made: every move the arm received is in the report.
+    std::size_t moves = 0;
+    for (const nlohmann::json& a : story.events("action")) moves += a["action"] == "move" ? 1 : 0;
+    EXPECT_EQ(moves, static_cast<std::size_t>(story.arm.moves));
     EXPECT_EQ(story.arm.stops, 0);
   }
 }
@@ -150,7 +154,8 @@ TEST(CellRun, AProtectiveStopWithTheStopPolicyEndsTheRunAndAccountsForTheTrip) {
   EXPECT_EQ(story.arm.safety_polls, 0);
   // The pair is in the closed gripper: off the table, not in the bin.
   EXPECT_EQ(s.on_table, 2);
-  EXPECT_EQ(s.transported + s.lost, 2);
+  EXPECT_EQ(s.in_gripper, 2);
+  EXPECT_EQ(s.transported + s.lost, 0);
   expect_all_accounted(s);
 }
 
@@ -206,6 +211,7 @@ TEST(CellRun, APlannerThatComesBackWithinTheRetriesIsWaitedFor) {
   const RunSummary s = story.run();
   EXPECT_EQ(s.end, RunEnd::cleared);
   EXPECT_EQ(story.events("fault").size(), 3u);
+  EXPECT_EQ(s.faults, 3);
   expect_all_accounted(s);
 }
 

@@ -20,9 +20,9 @@ source "$(dirname "$0")/lib.sh" "$@"
 
 objects=6
 [[ $scenario == clear ]] && objects=10
-make_scene "$objects" "${PUSHMOG_E2E_SEED:-4}" 0.36 0.26
+make_scene "$objects" "${PUSHMOG_E2E_SEED:-1}"
 start_server
-start_sim --quiet
+start_sim ${PUSHMOG_E2E_SIM_FLAGS:---quiet}
 make_config '.planner.retries = 3 | .planner.retry_delay_s = 0.5 | .camera.retries = 4 | .camera.retry_delay_s = 0.5
              | .run.reconnect_delay_s = 1.0 | .run.arm_reconnects = 4'
 start_cell
@@ -33,8 +33,8 @@ case $scenario in
     check_eq "exit status: cleared" 0 "$CELL_STATUS"
     check_eq "end" '"cleared"' "$(summary | jq '.end')"
     check_eq "nothing left on the table" 0 "$(summary | jq '.on_table')"
-    check "OpT above 1" jq -e 'select(.event == "summary") | .opt > 1' "$REPORT"
-    check "no faults" jq -e 'select(.event == "summary") | .faults == 0' "$REPORT"
+    check "OpT above 1" report_has '.event == "summary" and .opt > 1'
+    check "no faults" report_has '.event == "summary" and .faults == 0'
     summary
     ;;
   rtde-drop)
@@ -44,8 +44,8 @@ case $scenario in
     clear_fault rtde-drop
     wait_cell 600
     check_eq "exit status: cleared" 0 "$CELL_STATUS"
-    check "the drop was reported" jq -e 'select(.event == "fault" and .kind == "arm_connection")' "$REPORT"
-    check "it was mid-push" jq -e 'select(.event == "fault" and (.during | startswith("push")))' "$REPORT"
+    check "the drop was reported" report_has '.event == "fault" and .kind == "arm_connection"'
+    check "it was mid-push" report_has '.event == "fault" and (.during | startswith("push"))'
     ;;
   protective-stop)
     wait_for_action "grasp: 5 lift"
@@ -57,19 +57,19 @@ case $scenario in
     clear_fault protective-stop
     wait_cell 600
     check_eq "exit status: cleared" 0 "$CELL_STATUS"
-    check "resumed after the operator" jq -e 'select(.event == "resumed")' "$REPORT"
-    check "during the lift" jq -e 'select(.event == "fault" and .during == "grasp: 5 lift")' "$REPORT"
+    check "resumed after the operator" report_has '.event == "resumed"'
+    check "during the lift" report_has '.event == "fault" and .during == "grasp: 5 lift"'
     ;;
   planner-down)
-    wait_for_event '.event == "trip"' 300
+    # The next plan is asked for once the arm is home from the bin.
+    wait_for_action "grasp: 6 release"
     port=$SERVER_PORT
     stop_server
-    sleep 1
+    wait_for_event '.event == "fault" and .kind == "planner"' 60
     start_server "$port"
     wait_cell 600
     check_eq "exit status: cleared" 0 "$CELL_STATUS"
-    check "the outage was retried" jq -e 'select(.event == "fault" and .kind == "planner" and .resolution == "retry")' \
-      "$REPORT"
+    check "the outage was retried" report_has '.event == "fault" and .kind == "planner" and .resolution == "retry"'
     ;;
   planner-gone)
     wait_for_action "grasp: 6 release"
@@ -77,7 +77,7 @@ case $scenario in
     wait_cell 120
     check_eq "exit status: stopped" 2 "$CELL_STATUS"
     check_eq "end" '"stopped"' "$(summary | jq '.end')"
-    check "the reason is the planner" jq -e 'select(.event == "summary") | .reason | startswith("planner")' "$REPORT"
+    check "the reason is the planner" report_has '.event == "summary" and (.reason | startswith("planner"))'
     ;;
   camera-failure)
     wait_for_event '.event == "trip"' 300
@@ -87,15 +87,14 @@ case $scenario in
     clear_fault camera-fail
     wait_cell 600
     check_eq "exit status: cleared" 0 "$CELL_STATUS"
-    check "the failure was retried" jq -e 'select(.event == "fault" and .kind == "camera" and .resolution == "retry")' \
-      "$REPORT"
+    check "the failure was retried" report_has '.event == "fault" and .kind == "camera" and .resolution == "retry"'
     ;;
   gripper-fault)
     wait_for_action "grasp: 2 open"
     fault gripper-fault '{"code": 14}'
     wait_cell 120
     check_eq "exit status: stopped" 2 "$CELL_STATUS"
-    check "the decoded fault is the reason" jq -e 'select(.event == "summary") | .reason | test("gripper")' "$REPORT"
+    check "the decoded fault is the reason" report_has '.event == "summary" and (.reason | test("gripper"))'
     first=$(sim_state | jq -c '.controller.actual_tcp_pose')
     sleep 0.5
     check_eq "the arm is at rest" "$first" "$(sim_state | jq -c '.controller.actual_tcp_pose')"

@@ -3,7 +3,7 @@
 # and pushmog-cell, all on free loopback ports, talking the real protocols. Needs bash, curl, jq.
 #
 #   source lib.sh "$server" "$sim" "$cell" "$cli" "$config_template"
-#   make_scene OBJECTS SEED WIDTH HEIGHT     # $WORK/scene.json
+#   make_scene OBJECTS SEED                  # $WORK/scene.json
 #   start_server; start_sim [FLAGS...]       # SERVER_URL, CONTROL_URL, ...
 #   make_config [JQ FILTER]                  # $WORK/cell.json from the template and the ports
 #   start_cell [FLAGS...]; wait_cell         # CELL_STATUS, $WORK/report.jsonl
@@ -82,9 +82,8 @@ finish() {
   exit 0
 }
 
-make_scene() {  # make_scene OBJECTS SEED WIDTH HEIGHT
-  "$CLI_BIN" scene generate --objects "$1" --seed "$2" --width "$3" --height "$4" -o "$WORK/scene.json" ||
-    die "pushmog scene generate"
+make_scene() {  # make_scene OBJECTS SEED: the paper's protocol, the workspace sized to the objects
+  "$CLI_BIN" scene generate --objects "$1" --seed "$2" -o "$WORK/scene.json" || die "pushmog scene generate"
 }
 
 # start_server [PORT]: a free port unless given (a restart takes the old one again).
@@ -187,10 +186,11 @@ wait_cell() {  # wait_cell [TIMEOUT_S]: sets CELL_STATUS (124 when it had to be 
   CELL_PID=""
 }
 
+# Both waits slurp the report: `jq -e 'select(...)'` on an empty file exits 0.
 wait_for_action() {  # wait_for_action LABEL [TIMEOUT_S]: the controller has started this action
   local limit=${2:-300} i
   for i in $(seq 1 $((limit * 20))); do
-    jq -e --arg l "$1" 'select(.event == "action" and .label == $l)' "$REPORT" > /dev/null 2>&1 && return 0
+    jq -e -s --arg l "$1" 'any(.[]; .event == "action" and .label == $l)' "$REPORT" > /dev/null 2>&1 && return 0
     kill -0 "$CELL_PID" 2>/dev/null || die "pushmog-cell ended before '$1'"
     sleep 0.05
   done
@@ -200,7 +200,7 @@ wait_for_action() {  # wait_for_action LABEL [TIMEOUT_S]: the controller has sta
 wait_for_event() {  # wait_for_event JQ_CONDITION [TIMEOUT_S]
   local limit=${2:-300} i
   for i in $(seq 1 $((limit * 20))); do
-    jq -e "select($1)" "$REPORT" > /dev/null 2>&1 && return 0
+    jq -e -s "any(.[]; $1)" "$REPORT" > /dev/null 2>&1 && return 0
     kill -0 "$CELL_PID" 2>/dev/null || die "pushmog-cell ended before $1"
     sleep 0.05
   done
@@ -208,6 +208,7 @@ wait_for_event() {  # wait_for_event JQ_CONDITION [TIMEOUT_S]
 }
 
 summary() { jq -c 'select(.event == "summary")' "$REPORT"; }
+report_has() { jq -e -s "any(.[]; $1)" "$REPORT" > /dev/null 2>&1; }  # report_has JQ_CONDITION
 
 # The report's books against the simulated world's: what it says went to the bin is in the bin,
 # what it says is on the table is, what it holds is in the hand, what it lost fell off, and

@@ -191,6 +191,7 @@ void read_gripper(Section s, GripperConfig& c) {
   s.integer("speed", c.speed, 0, 255);
   s.integer("force", c.force, 0, 255);
   s.seconds("motion_timeout_s", c.motion_timeout, 0.01, kHour);
+  s.seconds("response_timeout_s", c.response_timeout, 0.001, 60.0);
   Section cal = s.child("calibration");
   cal.integer("open_position", c.open_position, 0, 255);
   cal.number("open_opening", c.open_opening, 0.0, 1.0);

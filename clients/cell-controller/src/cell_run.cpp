@@ -53,6 +53,7 @@ void CellRun::report(std::string_view event, const nlohmann::ordered_json& field
 }
 
 void CellRun::report_fault(const CellFault& fault, std::string_view resolution) {
+  ++summary_.faults;
   report("fault", {{"kind", to_string(fault.kind())},
                    {"message", fault.what()},
                    {"during", current_action_},
@@ -105,7 +106,6 @@ RunSummary CellRun::run() {
       execute_trip(plan);
       faults_in_a_row = 0;
     } catch (const CellFault& fault) {
-      ++summary_.faults;
       // A fault that comes back after every recovery would loop for ever without a trip.
       if (++faults_in_a_row > kMaxFaultsInARow) {
         report_fault(fault, "stop: too many faults in a row");

@@ -37,6 +37,7 @@ class RobotiqCellGripper final : public Gripper {
         gripper_(typed("open link", [&] {
           robotiq::GripperOptions options;
           options.slave_id = config.slave_id;
+          options.response_timeout = config.response_timeout;
           options.calibration = robotiq::OpeningCalibration(config.open_position, config.open_opening,
                                                             config.closed_position, config.closed_opening);
           return robotiq::RobotiqGripper(link_for(config.device), options);

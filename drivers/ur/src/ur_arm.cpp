@@ -128,6 +128,12 @@ void UrArm::connect_with_retries() {
       last_error = e.what();
     } catch (const ScriptError& e) {
       last_error = e.what();
+    } catch (...) {
+      // A program that never answers, or anything else: the keepalive thread must not outlive
+      // the attempt, or the failed constructor would terminate the process.
+      stop_keepalive();
+      rtde_.reset();
+      throw;
     }
     stop_keepalive();
     rtde_.reset();

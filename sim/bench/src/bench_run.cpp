@@ -16,26 +16,27 @@ std::uint64_t scene_seed(std::uint64_t seed, int scene) { return sim::derive_see
 std::vector<PolicyRun> run_bench(const BenchConfig& config, const ProgressCallback& progress) {
   if (config.scenes < 1) throw std::invalid_argument("scenes: must be >= 1");
   if (config.first_scene < 0) throw std::invalid_argument("first_scene: must be >= 0");
-  std::vector<planner::Scene> scenes;
-  for (int k = 0; k < config.scenes; ++k) {
+  std::vector<planner::Scene> scenes = config.given_scenes;
+  for (int k = 0; scenes.size() < static_cast<std::size_t>(config.scenes); ++k) {
     PlacementParams placement;
     placement.objects = config.objects;
     placement.seed = scene_seed(config.seed, config.first_scene + k);
     scenes.push_back(place_object_set(config.object_set, placement));
   }
+  const int count = static_cast<int>(scenes.size());
   std::vector<PolicyRun> runs;
   int unit = 0;
   for (const planner::Policy policy : config.policies) {
     PolicyRun run;
     run.policy = policy;
-    for (int k = 0; k < config.scenes; ++k, ++unit) {
+    for (int k = 0; k < count; ++k, ++unit) {
       const int index = config.first_scene + k;
       EpisodeOptions options = config.episode;
       options.plan.policy = policy;
       options.plan.seed = scene_seed(config.seed, index);
       options.noise_seed = sim::derive_seed(options.plan.seed, kNoiseStream);
       const std::string label = std::string(planner::to_string(policy)) + " scene " + std::to_string(k + 1) + "/" +
-                                std::to_string(config.scenes);
+                                std::to_string(count);
       std::optional<FrameWriter> frames;
       if (config.frames) frames.emplace(*config.frames, policy, index, options.plan.gripper);
       const auto on_step = [&](const StepView& view) {

@@ -10,6 +10,11 @@
 #include <memory>
 #include <thread>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include "pushmog/drivers/ur/rtde_robot_status.hpp"
 #include "pushmog/drivers/ur/ur_arm.hpp"
 #include "pushmog/sim/program/control_program_emulator.hpp"
@@ -189,6 +194,28 @@ TEST(UrArm, DestructionDoesNotHangWhenTheControllerIsGone) {
   controller->rtde.stop();
   arm.reset();
   SUCCEED();
+}
+
+// The script port takes the program but nothing runs it: the constructor gives up with a typed
+// error (and ends the keepalive it started), it does not bring the process down.
+TEST(UrArm, AProgramThatNeverAnswersIsProgramNotRunningFromTheConstructor) {
+  SimulatedController controller;
+  // A script port that takes the connection into its backlog and never reads.
+  const int listener = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(listener, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  ASSERT_EQ(::listen(listener, 4), 0);
+  socklen_t length = sizeof address;
+  ASSERT_EQ(::getsockname(listener, reinterpret_cast<sockaddr*>(&address), &length), 0);
+  drivers::ur::UrArmOptions options = controller.options();
+  options.script_port = ntohs(address.sin_port);
+  options.ready_timeout = 300ms;
+  options.reconnect_attempts = 1;
+  EXPECT_THROW(UrArm arm(options), drivers::ur::ProgramNotRunning);
+  ::close(listener);
 }
 
 TEST(UrArm, NoControllerIsAConnectionErrorAfterTheRetries) {

@@ -281,7 +281,6 @@ TEST(SimulatedCellPhysics, AControllerOverRtdeAndModbusPutsAnObjectInTheBin) {
   arm_options.rtde_port = cell.rtde_port();
   arm_options.dashboard_port = cell.dashboard_port();
   arm_options.script_port = cell.realtime_port();
-  arm_options.keepalive_hz = 100.0;  // the program's 10 Hz watchdog counts simulated time, 4x the wall's
   drivers::ur::UrArm arm(arm_options);
   rq::RobotiqGripper gripper(rq::SerialLink{cell.gripper_pty()});
   gripper.activate(2s);

@@ -208,11 +208,11 @@ void ControlProgramEmulator::cycle_locked() {
       if (arrivals != program_.keepalive_writes) {
         program_.keepalive_writes = arrivals;
         program_.keepalive_at = time_;
-      } else if (time_ - program_.keepalive_at > 1.0 / options_.watchdog_min_frequency + 1e-9) {
+      } else if ((time_ - program_.keepalive_at) / options_.time_scale > 1.0 / options_.watchdog_min_frequency + 1e-9) {
         char text[160];
         std::snprintf(text, sizeof text,
                       "watchdog: no input package carried input_int_register_26 for %.3f s (minimum %.4g Hz)",
-                      time_ - program_.keepalive_at, options_.watchdog_min_frequency);
+                      (time_ - program_.keepalive_at) / options_.time_scale, options_.watchdog_min_frequency);
         end_program(text, true, writes);
       }
       if (program_.running) run_loop_iteration(snapshot, writes);

@@ -69,6 +69,8 @@ struct GripperConfig {
   std::uint8_t speed = 64;   // register values 0..255 for the paper's slow squeeze
   std::uint8_t force = 32;
   std::chrono::milliseconds motion_timeout{5000};
+  // How long one Modbus request waits for its answer (the manual's gripper answers in a few ms).
+  std::chrono::milliseconds response_timeout{200};
   // Register value and opening (m) at the two calibrated points (drivers/robotiq calibration).
   std::uint8_t open_position = 3;
   double open_opening = 0.085;

@@ -51,7 +51,7 @@ struct RunSummary {
   int expected_transported = 0;  // the plans' expected counts of the grasps made
   int pushes = 0;
   int empty_grasps = 0;  // the gripper closed on nothing
-  int faults = 0;
+  int faults = 0;  // fault events, the retried ones included
   double opt() const { return trips > 0 ? static_cast<double>(transported) / trips : 0.0; }
 };
 

@@ -25,6 +25,9 @@ struct BenchConfig {
   CycleTimeModel cycle;
   std::vector<ObjectShape> object_set;
   std::optional<std::filesystem::path> frames;  // a picture per step when set
+  // Scenes to run instead of placing the object set (scene files, to compare the bench with a
+  // run of the whole cell on the same tables); `scenes` and `objects` then follow from them.
+  std::vector<planner::Scene> given_scenes;
 };
 
 // Scene k is placed with seed derive_seed(seed, k); its observation noise and the planner's

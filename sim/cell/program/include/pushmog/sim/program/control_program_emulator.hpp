@@ -74,7 +74,9 @@ struct ControlProgramOptions {
   double cycle_frequency = 500.0;  // Hz: e-Series 500, CB3 125
   // Simulated seconds per wall-clock second for the own thread (> 1: faster than real time).
   double time_scale = 1.0;
-  // rtde_set_watchdog("input_int_register_26", 10, "stop").
+  // rtde_set_watchdog("input_int_register_26", 10, "stop"). It watches the controlling
+  // process, so it counts wall-clock seconds (simulated ones / time_scale): a faster simulation
+  // does not ask the client for a faster keepalive.
   double watchdog_min_frequency = 10.0;
   // How the motion stops when the program stops (watchdog, Dashboard stop, replaced program):
   // stopl for a linear motion, stopj otherwise.

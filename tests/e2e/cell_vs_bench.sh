@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Not in CI (minutes per scene): the paper's 34-object scenes through the whole stack (server,
+# pushmog-sim in physics, pushmog-cell over the real protocols, the service perceiving the camera's
+# images) beside pushmog-bench on the very same scene files, which executes the same plans in the
+# same world without robot, protocols or camera. Prints one line per scene and the totals.
+#
+# Usage: tests/e2e/cell_vs_bench.sh [SCENES [OBJECTS [FIRST_SEED]]]   (defaults 3, 34, 1)
+# from the repository root after scripts/build.sh.
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=${PUSHMOG_BUILD:-$root/build}
+scenes=${1:-3}
+objects=${2:-34}
+first=${3:-1}
+# shellcheck source=lib.sh
+source "$root/tests/e2e/lib.sh" "$build/server/pushmog-server" "$build/sim/cell/process/pushmog-sim" \
+  "$build/clients/cell-controller/pushmog-cell" "$build/clients/cli/pushmog" \
+  "$root/clients/cell-controller/config/sim-cell.json"
+
+start_server
+files=()
+printf '%-6s %-8s %-6s %-11s %-7s %-8s %s\n' seed trips moved OpT "wall s" "sim s" end
+for ((seed = first; seed < first + scenes; ++seed)); do
+  "$CLI_BIN" scene generate --objects "$objects" --seed "$seed" -o "$WORK/scene-$seed.json" || die "generate"
+  cp "$WORK/scene-$seed.json" "$WORK/scene.json"
+  files+=(--scene "$WORK/scene-$seed.json")
+  start_sim --quiet
+  make_config
+  started=$(date +%s.%N)
+  start_cell
+  wait_cell 3600
+  wall=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+  s=$(summary)
+  simulated=$(sim_state | jq '.world.time')
+  printf '%-6s %-8s %-6s %-11s %-7.0f %-8.0f %s\n' "$seed" "$(jq .trips <<< "$s")" "$(jq .transported <<< "$s")" \
+    "$(jq '.opt * 1000 | round / 1000' <<< "$s")" "$wall" "$simulated" "$(jq -r .end <<< "$s")"
+  cp "$REPORT" "$WORK/report-$seed.jsonl"
+  jq -c 'select(.event == "summary")' "$REPORT" >> "$WORK/summaries.jsonl"
+  _kill "$SIM_PID"
+  SIM_PID=""
+done
+jq -s '{scenes: length, trips: (map(.trips) | add), transported: (map(.transported) | add),
+        faults: (map(.faults) | add)} | .opt = (.transported / .trips)' "$WORK/summaries.jsonl"
+echo "pushmog-bench, push-mog, on the same scene files:"
+"$build/sim/bench/pushmog-bench" --policy push-mog "${files[@]}" 2> /dev/null
