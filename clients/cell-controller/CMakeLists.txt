@@ -6,6 +6,7 @@ add_library(pushmog_cell STATIC
   src/cell_devices.cpp
   src/cell_run.cpp
   src/plan_view.cpp
+  src/planning_request.cpp
   src/run_report.cpp
   src/table_frame.cpp
   src/trip_actions.cpp
@@ -16,7 +17,7 @@ add_library(pushmog_cell STATIC
   src/ur_cell_arm.cpp)
 target_include_directories(pushmog_cell PUBLIC include)
 target_link_libraries(pushmog_cell
-  PUBLIC pushmog_planner pushmog_camera pushmog_rtde nlohmann_json::nlohmann_json Eigen3::Eigen
+  PUBLIC pushmog_planner pushmog_api pushmog_camera pushmog_rtde nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE pushmog_ur_arm pushmog_robotiq pushmog_perception pushmog_client)
 
 add_executable(pushmog-cell src/main.cpp)

@@ -95,6 +95,14 @@ TEST(CellConfig, AnInvertedBoxOrCalibrationIsRefused) {
   EXPECT_TRUE(mentions(problems, "/gripper/calibration: open_position < closed_position"));
 }
 
+TEST(CellConfig, ThePlanningRequestIsCheckedAsTheServiceWillReadIt) {
+  nlohmann::json c = minimal();
+  c["planner"]["request"] = {{"gripper", {{"max_opening", -1.0}}}, {"calibration", {{"markers", "many"}}}};
+  const auto problems = problems_of(c);
+  EXPECT_TRUE(mentions(problems, "/planner/request/gripper/max_opening")) << ::testing::PrintToString(problems);
+  EXPECT_TRUE(mentions(problems, "/planner/request/calibration/markers")) << ::testing::PrintToString(problems);
+}
+
 TEST(CellConfig, AFileThatIsNotJsonIsAConfigError) {
   EXPECT_THROW(load_cell_config("/nonexistent/cell.json"), ConfigError);
 }

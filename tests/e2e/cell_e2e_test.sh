@@ -10,6 +10,9 @@
 #   planner-gone     the service dies and stays dead: a safe stop, the last trip counted locally
 #   camera-failure   the camera fails for a while within the retries
 #   gripper-fault    a gripper fault mid-grasp: a safe stop naming the decoded fault
+#   dry-run          --dry-run: the whole plan's moves printed, nothing moved
+#   stop-on-safety   on_safety_stop "stop": a protective stop on the way to the bin ends the run, the objects in the
+#                    gripper accounted for as such
 #
 # Each ends in its documented state and the report's books agree with the simulated world's.
 # Usage: cell_e2e_test.sh SCENARIO SERVER SIM CELL CLI CONFIG_TEMPLATE
@@ -23,8 +26,27 @@ objects=6
 make_scene "$objects" "${PUSHMOG_E2E_SEED:-1}"
 start_server
 start_sim ${PUSHMOG_E2E_SIM_FLAGS:---quiet}
-make_config '.planner.retries = 3 | .planner.retry_delay_s = 0.5 | .camera.retries = 4 | .camera.retry_delay_s = 0.5
-             | .run.reconnect_delay_s = 1.0 | .run.arm_reconnects = 4'
+policy='.'
+[[ $scenario == stop-on-safety ]] && policy='.safety.on_safety_stop = "stop"'
+make_config ".planner.retries = 3 | .planner.retry_delay_s = 0.5 | .camera.retries = 4 | .camera.retry_delay_s = 0.5
+             | .run.reconnect_delay_s = 1.0 | .run.arm_reconnects = 4 | $policy"
+if [[ $scenario == dry-run ]]; then
+  before=$(sim_state | jq -c '.controller.actual_tcp_pose')
+  start_cell --dry-run
+  wait_cell 60
+  check_eq "exit status" 0 "$CELL_STATUS"
+  check "a plan of every object" report_has '.event == "plan" and .objects == '"$objects"
+  check "every move with its base-frame pose" jq -e -s \
+    '[.[] | select(.event == "dry_run" and .action == "move")] | length > 0 and all(.[]; .tcp_pose | length == 6)' \
+    "$REPORT"
+  check "one grasp per cluster" jq -e -s \
+    '([.[] | select(.event == "dry_run" and .action == "close")] | length) == (.[] | select(.event == "plan") | .clusters)' \
+    "$REPORT"
+  check "nothing outside the safety box" jq -e -s 'all(.[]; has("unsafe") | not)' "$REPORT"
+  check_eq "the arm did not move" "$before" "$(sim_state | jq -c '.controller.actual_tcp_pose')"
+  check_eq "every object still on the table" "$objects" "$(sim_state | jq '.world.counts.on_table')"
+  finish
+fi
 start_cell
 
 case $scenario in
@@ -59,6 +81,15 @@ case $scenario in
     check_eq "exit status: cleared" 0 "$CELL_STATUS"
     check "resumed after the operator" report_has '.event == "resumed"'
     check "during the lift" report_has '.event == "fault" and .during == "grasp: 5 lift"'
+    ;;
+  stop-on-safety)
+    wait_for_action "grasp: 6 carry to the bin"
+    fault protective-stop
+    wait_cell 120
+    check_eq "exit status: stopped" 2 "$CELL_STATUS"
+    check "the reason is the stop" report_has '.event == "summary" and (.reason | startswith("protective_stop"))'
+    check "no waiting for the operator" bash -c "! jq -e -s 'any(.[]; .event == \"resumed\")' '$REPORT'"
+    check "the gripper holds what left the table" report_has '.event == "summary" and .in_gripper > 0'
     ;;
   planner-down)
     # The next plan is asked for once the arm is home from the bin.

@@ -1,5 +1,8 @@
 #include "pushmog/cell/cell_config.hpp"
 
+#include "pushmog/api/errors.hpp"
+#include "pushmog/cell/planning_request.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -287,6 +290,14 @@ CellConfig parse_cell_config(const nlohmann::json& json) {
     read_speeds(root.child("speeds"), c.speeds);
     read_safety(root.child("safety", true), c.safety);
     read_run(root.child("run"), c.run);
+  }
+  if (problems.empty()) {
+    // planner.request is checked now the way the service will read it, not at the first plan.
+    try {
+      perception_request(c);
+    } catch (const api::ValidationError& e) {
+      for (const api::FieldError& f : e.errors()) problems.push_back("/planner/request" + f.pointer + ": " + f.message);
+    }
   }
   if (!problems.empty()) throw ConfigError(std::move(problems));
   return c;

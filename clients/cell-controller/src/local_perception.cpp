@@ -1,18 +1,15 @@
 #include "local_perception.hpp"
 
 #include "pushmog/cell/hardware.hpp"
+#include "pushmog/cell/planning_request.hpp"
 #include "pushmog/planner/perception.hpp"
 
 namespace pushmog::cell {
 
-nlohmann::json perceive_objects(const drivers::camera::Frame& frame, const planner::Workspace& workspace) {
-  perception::CalibrationInput calibration;
-  calibration.markers = perception::default_marker_layout(workspace);
-  perception::PerceptionOptions options;
-  options.region = workspace;
+nlohmann::json perceive_objects(const drivers::camera::Frame& frame, const api::PerceptionRequest& request) {
   try {
-    const perception::Perception seen =
-        perception::perceive(frame.colour, frame.depth ? &*frame.depth : nullptr, calibration, options);
+    const perception::Perception seen = perception::perceive(frame.colour, frame.depth ? &*frame.depth : nullptr,
+                                                             request.calibration, request.options);
     nlohmann::json objects = nlohmann::json::array();
     for (const perception::PerceivedObject& o : seen.objects) {
       nlohmann::json polygon = nlohmann::json::array();
@@ -29,17 +26,17 @@ namespace {
 
 class LocalCounter final : public TableCounter {
  public:
-  explicit LocalCounter(planner::Workspace workspace) : workspace_(workspace) {}
-  std::size_t count(const drivers::camera::Frame& frame) override { return perceive_objects(frame, workspace_).size(); }
+  explicit LocalCounter(api::PerceptionRequest request) : request_(std::move(request)) {}
+  std::size_t count(const drivers::camera::Frame& frame) override { return perceive_objects(frame, request_).size(); }
 
  private:
-  planner::Workspace workspace_;
+  api::PerceptionRequest request_;
 };
 
 }  // namespace
 
 std::unique_ptr<TableCounter> make_local_counter(const CellConfig& config) {
-  return std::make_unique<LocalCounter>(config.table.workspace);
+  return std::make_unique<LocalCounter>(perception_request(config));
 }
 
 }  // namespace pushmog::cell

@@ -1,5 +1,6 @@
 #include "local_perception.hpp"
 #include "pushmog/cell/hardware.hpp"
+#include "pushmog/cell/planning_request.hpp"
 #include "pushmog/client/planning_client.hpp"
 #include "pushmog/planner/perception.hpp"
 
@@ -9,19 +10,18 @@ namespace {
 
 class ServicePlanner final : public Planner {
  public:
-  explicit ServicePlanner(const CellConfig& config) : config_(config), client_(options(config.planner)) {
-    request_ = config.planner.request;
-    const planner::Workspace& w = config.table.workspace;
-    request_["workspace"] = {{"min", {w.min.x, w.min.y}}, {"max", {w.max.x, w.max.y}}};
-    request_["bin"] = {{"position", {config.table.bin.x, config.table.bin.y}}};
-    request_["policy"] = config.planner.policy;
-  }
+  explicit ServicePlanner(const CellConfig& config)
+      : config_(config),
+        client_(options(config.planner)),
+        request_(planning_request(config)),
+        scene_(scene_request(config)),
+        perception_(perception_request(config)) {}
 
   PlannedTable plan(const drivers::camera::Frame& frame) override {
     try {
       if (config_.planner.input == PlanInput::object_map) {
-        nlohmann::json scene = request_;
-        scene["objects"] = perceive_objects(frame, config_.table.workspace);
+        nlohmann::json scene = scene_;
+        scene["objects"] = perceive_objects(frame, perception_);
         PlannedTable table{client_.plan(scene), scene["objects"], client_.last_request_id()};
         return table;
       }
@@ -65,6 +65,8 @@ class ServicePlanner final : public Planner {
   const CellConfig& config_;
   client::PlanningClient client_;
   nlohmann::json request_;
+  nlohmann::json scene_;
+  api::PerceptionRequest perception_;
 };
 
 }  // namespace
