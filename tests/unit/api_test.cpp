@@ -1,9 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +12,7 @@
 #include "pushmog/api/scene_request.hpp"
 #include "pushmog/planner/policy.hpp"
 #include "pushmog/planner/scene_generator.hpp"
+#include "read_file.hpp"
 #include "scene_builders.hpp"
 
 namespace pushmog::api {
@@ -29,12 +28,7 @@ using Problems = std::vector<FieldError>;
 using planner::Vec2;
 using testing::example_plan;
 
-std::string read_file(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::read_file;
 
 const std::string kExamples = PUSHMOG_EXAMPLES_DIR;
 const std::string kSceneText = read_file(kExamples + "/scene-small.json");

@@ -9,10 +9,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <fstream>
 #include <functional>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -21,6 +19,7 @@
 
 #include "pushmog/client/planning_client.hpp"
 #include "pushmog/client/retry_policy.hpp"
+#include "read_file.hpp"
 #include "running_server.hpp"
 
 namespace pushmog::client {
@@ -30,12 +29,7 @@ using Json = nlohmann::json;
 using namespace std::chrono_literals;
 using testing::RunningServer;
 
-std::string read_file(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::read_file;
 
 const std::string kSceneText = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/scene-small.json");
 const std::string kScenePng = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/scene-small.png");

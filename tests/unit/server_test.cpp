@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
-#include <fstream>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -30,6 +29,7 @@
 #include "pushmog/server/problem.hpp"
 #include "pushmog/server/request_id.hpp"
 #include "pushmog/server/server.hpp"
+#include "read_file.hpp"
 #include "running_server.hpp"
 
 namespace pushmog::server {
@@ -41,12 +41,7 @@ using namespace std::chrono_literals;
 constexpr std::string_view kJsonType = "application/json";
 constexpr std::string_view kProblemType = "application/problem+json";
 
-std::string read_file(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::read_file;
 
 const std::string kSceneText = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/scene-small.json");
 
