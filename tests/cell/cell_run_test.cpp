@@ -254,6 +254,17 @@ TEST(CellRun, ACameraFailureIsRetried) {
   EXPECT_EQ(gone.arm.moves, 1);  // home, and nothing after
 }
 
+TEST(CellRun, APictureTheServiceCannotUseIsTakenAgain) {
+  Story story(4, {{"camera", {{"retries", 2}}}});
+  story.planner.unusable_pictures = {2};
+  const RunSummary s = story.run();
+  EXPECT_EQ(s.end, RunEnd::cleared);
+  EXPECT_EQ(story.camera.captures, story.planner.calls);
+  EXPECT_EQ(story.events("fault").size(), 1u);
+  EXPECT_EQ(story.events("fault")[0]["kind"], "camera");
+  expect_all_accounted(s);
+}
+
 TEST(CellRun, AGripperFaultStopsTheRunWithItsReason) {
   Story story(4);
   story.gripper.fault_at_call = 4;  // open, push open, grasp open, close

@@ -201,6 +201,7 @@ class FakePlanner final : public Planner {
   PlannedTable plan(const drivers::camera::Frame&) override {
     ++calls;
     if (failures.contains(calls)) throw CellFault(FaultKind::planner, "Connection refused");
+    if (unusable_pictures.contains(calls)) throw CellFault(FaultKind::camera, "HTTP 422 /image: no markers found");
     nlohmann::json objects = nlohmann::json::array();
     for (const FakeObject& o : table_.objects) {
       objects.push_back({{"id", o.id},
@@ -247,7 +248,8 @@ class FakePlanner final : public Planner {
             "req-" + std::to_string(calls)};
   }
 
-  std::set<int> failures;  // call numbers (from 1) that find no service
+  std::set<int> failures;           // call numbers (from 1) that find no service
+  std::set<int> unusable_pictures;  // call numbers whose picture the service cannot use
   int calls = 0;
 
  private:

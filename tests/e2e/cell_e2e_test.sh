@@ -11,6 +11,8 @@
 #   camera-failure   the camera fails for a while within the retries
 #   gripper-fault    a gripper fault mid-grasp: a safe stop naming the decoded fault
 #   dry-run          --dry-run: the whole plan's moves printed, nothing moved
+#   no-robot         nothing listens on the robot's ports: a start-up fault and exit 2, no crash; and a
+#                    bad configuration file is exit 64 naming the bad key
 #   stop-on-safety   on_safety_stop "stop": a protective stop on the way to the bin ends the run, the objects in the
 #                    gripper accounted for as such
 #
@@ -30,6 +32,21 @@ policy='.'
 [[ $scenario == stop-on-safety ]] && policy='.safety.on_safety_stop = "stop"'
 make_config ".planner.retries = 3 | .planner.retry_delay_s = 0.5 | .camera.retries = 4 | .camera.retry_delay_s = 0.5
              | .run.reconnect_delay_s = 1.0 | .run.arm_reconnects = 4 | $policy"
+if [[ $scenario == no-robot ]]; then
+  jq '.robot.rtde_port = 1 | .robot.script_port = 1 | .robot.connect_timeout_s = 0.2' "$WORK/cell.json" > "$WORK/cell-no-robot.json"
+  mv "$WORK/cell-no-robot.json" "$WORK/cell.json"
+  start_cell
+  wait_cell 60
+  check_eq "exit status: stopped" 2 "$CELL_STATUS"
+  check "a start-up fault of the arm" report_has '.event == "fault" and .kind == "arm_connection" and .during == "start"'
+  check_eq "the summary is last" '"summary"' "$(tail -n 1 "$REPORT" | jq '.event')"
+  check "no crash" bash -c "! grep -q terminate '$WORK/cell.err'"
+  jq '.speeds.pusj = 0.1' "$WORK/cell.json" > "$WORK/bad.json"
+  "$CELL_BIN" --config "$WORK/bad.json" > /dev/null 2> "$WORK/bad.err"
+  check_eq "a bad configuration: exit 64" 64 "$?"
+  check "naming the key" grep -q '/speeds/pusj: unknown key' "$WORK/bad.err"
+  finish
+fi
 if [[ $scenario == dry-run ]]; then
   before=$(sim_state | jq -c '.controller.actual_tcp_pose')
   start_cell --dry-run

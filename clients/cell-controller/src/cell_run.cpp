@@ -23,6 +23,28 @@ bool recoverable_later(FaultKind kind) { return kind == FaultKind::camera || kin
 
 }  // namespace
 
+nlohmann::ordered_json summary_json(const RunSummary& s) {
+  return {{"end", to_string(s.end)},
+          {"reason", s.reason},
+          {"trips", s.trips},
+          {"objects_initial", s.objects_initial},
+          {"transported", s.transported},
+          {"on_table", s.on_table},
+          {"lost", s.lost},
+          {"in_gripper", s.in_gripper},
+          {"unaccounted", s.unaccounted},
+          {"opt", s.opt()},
+          {"expected_transported", s.expected_transported},
+          {"pushes", s.pushes},
+          {"empty_grasps", s.empty_grasps},
+          {"faults", s.faults},
+          {"seconds",
+           {{"motion", s.motion_seconds},
+            {"capture", s.capture_seconds},
+            {"planning", s.planning_seconds},
+            {"waiting", s.waiting_seconds}}}};
+}
+
 const char* to_string(RunEnd end) {
   switch (end) {
     case RunEnd::cleared:
@@ -80,8 +102,7 @@ RunSummary CellRun::run() {
         execute({CellAction::Kind::open, "open", {}, 0.0, 0.0, config_.gripper.open_opening});
         execute(home_action(config_, jaw_));
       }
-      const drivers::camera::Frame frame = capture();
-      const PlannedTable table = plan_with_retries(frame);
+      const PlannedTable table = look();
       PlanView plan;
       try {
         plan = read_plan(table.plan, table.objects);
@@ -116,35 +137,35 @@ RunSummary CellRun::run() {
   }
 }
 
-drivers::camera::Frame CellRun::capture() {
-  current_action_ = "capture";
-  for (int attempt = 0;; ++attempt) {
-    const auto start = devices_.clock.now();
+PlannedTable CellRun::look() {
+  int camera_retries = 0;
+  int planner_retries = 0;
+  for (;;) {
+    if (stop_requested_ != nullptr && stop_requested_->load()) throw CellFault(FaultKind::interrupted, "stop requested");
     try {
-      drivers::camera::Frame frame = devices_.camera.capture();
-      capture_seconds_ += seconds_since(start, devices_.clock.now());
-      return frame;
-    } catch (const CellFault& fault) {
-      if (attempt >= config_.camera.retries) throw;
-      report_fault(fault, "retry");
-      devices_.clock.sleep_for(config_.camera.retry_delay);
-    }
-  }
-}
-
-PlannedTable CellRun::plan_with_retries(const drivers::camera::Frame& frame) {
-  current_action_ = "plan";
-  if (stop_requested_ != nullptr && stop_requested_->load()) throw CellFault(FaultKind::interrupted, "stop requested");
-  for (int attempt = 0;; ++attempt) {
-    const auto start = devices_.clock.now();
-    try {
+      current_action_ = "capture";
+      auto start = devices_.clock.now();
+      const drivers::camera::Frame frame = devices_.camera.capture();
+      summary_.capture_seconds += seconds_since(start, devices_.clock.now());
+      current_action_ = "plan";
+      start = devices_.clock.now();
       PlannedTable table = devices_.planner.plan(frame);
-      planning_seconds_ += seconds_since(start, devices_.clock.now());
+      summary_.planning_seconds += seconds_since(start, devices_.clock.now());
       return table;
     } catch (const CellFault& fault) {
-      if (fault.kind() != FaultKind::planner || attempt >= config_.planner.retries) throw;
-      report_fault(fault, "retry");
-      devices_.clock.sleep_for(config_.planner.retry_delay * (1 << std::min(attempt, 4)));
+      // Each retry takes a new picture: a frame the service could not use may be followed by a
+      // good one, and the table does not change while the arm is home.
+      if (fault.kind() == FaultKind::camera && camera_retries < config_.camera.retries) {
+        report_fault(fault, "retry");
+        devices_.clock.sleep_for(config_.camera.retry_delay);
+        ++camera_retries;
+      } else if (fault.kind() == FaultKind::planner && planner_retries < config_.planner.retries) {
+        report_fault(fault, "retry");
+        devices_.clock.sleep_for(config_.planner.retry_delay * (1 << std::min(planner_retries, 4)));
+        ++planner_retries;
+      } else {
+        throw;
+      }
     }
   }
 }
@@ -261,7 +282,7 @@ GripOutcome CellRun::execute(const CellAction& action) {
       outcome = devices_.gripper.close();
       break;
   }
-  motion_seconds_ += seconds_since(start, devices_.clock.now());
+  summary_.motion_seconds += seconds_since(start, devices_.clock.now());
   return outcome;
 }
 
@@ -283,12 +304,12 @@ bool CellRun::wait_for_operator(FaultKind kind) {
       told = true;
     }
     if (devices_.clock.now() >= deadline) {
-      waiting_seconds_ += seconds_since(start, devices_.clock.now());
+      summary_.waiting_seconds += seconds_since(start, devices_.clock.now());
       return false;
     }
     devices_.clock.sleep_for(config_.safety.poll_interval);
   }
-  waiting_seconds_ += seconds_since(start, devices_.clock.now());
+  summary_.waiting_seconds += seconds_since(start, devices_.clock.now());
   report("resumed", {{"after", to_string(kind)}, {"waited_s", seconds_since(start, devices_.clock.now())}});
   return true;
 }
@@ -378,25 +399,7 @@ RunSummary CellRun::finish(RunEnd end, std::string reason) {
   }
   summary_.end = end;
   summary_.reason = std::move(reason);
-  report("summary", {{"end", to_string(end)},
-                     {"reason", summary_.reason},
-                     {"trips", summary_.trips},
-                     {"objects_initial", summary_.objects_initial},
-                     {"transported", summary_.transported},
-                     {"on_table", summary_.on_table},
-                     {"lost", summary_.lost},
-                     {"in_gripper", summary_.in_gripper},
-                     {"unaccounted", summary_.unaccounted},
-                     {"opt", summary_.opt()},
-                     {"expected_transported", summary_.expected_transported},
-                     {"pushes", summary_.pushes},
-                     {"empty_grasps", summary_.empty_grasps},
-                     {"faults", summary_.faults},
-                     {"seconds",
-                      {{"motion", motion_seconds_},
-                       {"capture", capture_seconds_},
-                       {"planning", planning_seconds_},
-                       {"waiting", waiting_seconds_}}}});
+  report("summary", summary_json(summary_));
   return summary_;
 }
 

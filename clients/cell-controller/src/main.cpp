@@ -60,7 +60,9 @@ int run(const CellConfig& config, RunReport& report, Clock& clock) {
     report.event("fault", {{"kind", to_string(fault.kind())}, {"message", fault.what()}, {"during", "start"},
                            {"resolution", "stop"}},
                  clock.now());
-    report.event("summary", {{"end", "stopped"}, {"reason", fault.what()}, {"trips", 0}}, clock.now());
+    RunSummary summary;
+    summary.reason = std::string(to_string(fault.kind())) + ": " + fault.what();
+    report.event("summary", summary_json(summary), clock.now());
     return kExitStopped;
   }
   const auto counter = make_local_counter(config);

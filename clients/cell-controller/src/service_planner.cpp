@@ -43,7 +43,11 @@ class ServicePlanner final : public Planner {
       throw CellFault(FaultKind::planner, e.what());
     } catch (const client::ProblemError& e) {
       const bool transient = e.status() == 429 || e.status() >= 500;
-      throw CellFault(transient ? FaultKind::planner : FaultKind::planner_refused, e.what());
+      // The service could not use the picture (no markers, unreadable): the camera's to retry.
+      const bool picture = !e.errors().empty() && (e.errors().front().pointer.starts_with("/image") ||
+                                                   e.errors().front().pointer.starts_with("/depth"));
+      throw CellFault(transient ? FaultKind::planner : picture ? FaultKind::camera : FaultKind::planner_refused,
+                      e.what());
     } catch (const client::ClientError& e) {
       throw CellFault(FaultKind::planner_refused, e.what());
     }

@@ -52,8 +52,15 @@ struct RunSummary {
   int pushes = 0;
   int empty_grasps = 0;  // the gripper closed on nothing
   int faults = 0;  // fault events, the retried ones included
+  double motion_seconds = 0.0;  // arm and gripper
+  double capture_seconds = 0.0;
+  double planning_seconds = 0.0;  // the service's round trips, perception included
+  double waiting_seconds = 0.0;   // for the operator
   double opt() const { return trips > 0 ? static_cast<double>(transported) / trips : 0.0; }
 };
+
+// The report's summary line.
+nlohmann::ordered_json summary_json(const RunSummary& summary);
 
 class CellRun {
  public:
@@ -72,8 +79,8 @@ class CellRun {
 
   void execute_trip(const PlanView& plan);
   GripOutcome execute(const CellAction& action);
-  drivers::camera::Frame capture();
-  PlannedTable plan_with_retries(const drivers::camera::Frame& frame);
+  // A picture of the table and its plan, with the camera's and the planner's retries.
+  PlannedTable look();
   // Closes the pending trip's books once the table has been counted again; `in_gripper`: what
   // left the table is in the closed gripper (a run stopped mid-trip).
   void settle(int on_table_now, bool in_gripper = false);
@@ -98,10 +105,6 @@ class CellRun {
   std::optional<PendingTrip> pending_;
   bool seen_table_ = false;
   RunSummary summary_;
-  double motion_seconds_ = 0.0;
-  double capture_seconds_ = 0.0;
-  double planning_seconds_ = 0.0;
-  double waiting_seconds_ = 0.0;
 };
 
 }  // namespace pushmog::cell
