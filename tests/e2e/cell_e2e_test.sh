@@ -10,6 +10,7 @@
 #   planner-gone     the service dies and stays dead: a safe stop, the last trip counted locally
 #   camera-failure   the camera fails for a while within the retries
 #   gripper-fault    a gripper fault mid-grasp: a safe stop naming the decoded fault
+#   object-map       planner.input "object-map": the controller perceives, the service plans the object map
 #   dry-run          --dry-run: the whole plan's moves printed, nothing moved
 #   no-robot         nothing listens on the robot's ports: a start-up fault and exit 2, no crash; and a
 #                    bad configuration file is exit 64 naming the bad key
@@ -30,6 +31,7 @@ start_server
 start_sim ${PUSHMOG_E2E_SIM_FLAGS:---quiet}
 policy='.'
 [[ $scenario == stop-on-safety ]] && policy='.safety.on_safety_stop = "stop"'
+[[ $scenario == object-map ]] && policy='.planner.input = "object-map"'
 make_config ".planner.retries = 3 | .planner.retry_delay_s = 0.5 | .camera.retries = 4 | .camera.retry_delay_s = 0.5
              | .run.reconnect_delay_s = 1.0 | .run.arm_reconnects = 4 | $policy"
 if [[ $scenario == no-robot ]]; then
@@ -74,7 +76,15 @@ case $scenario in
     check_eq "nothing left on the table" 0 "$(summary | jq '.on_table')"
     check "OpT above 1" report_has '.event == "summary" and .opt > 1'
     check "no faults" report_has '.event == "summary" and .faults == 0'
+    check "every table perceived by the service" jq -e -s \
+      '[.[] | select(.event == "plan")] | length > 0 and all(.[]; .perceived_by == "service")' "$REPORT"
     summary
+    ;;
+  object-map)
+    wait_cell 600
+    check_eq "exit status: cleared" 0 "$CELL_STATUS"
+    check "every table perceived by the controller" jq -e -s \
+      '[.[] | select(.event == "plan")] | length > 0 and all(.[]; .perceived_by == "controller")' "$REPORT"
     ;;
   rtde-drop)
     wait_for_action "push: 4 push"

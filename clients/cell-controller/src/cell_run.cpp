@@ -121,6 +121,7 @@ RunSummary CellRun::run() {
                       {"clusters", plan.clusters},
                       {"expected_opt", plan.expected_opt},
                       {"planning_ms", plan.planning_ms},
+                      {"perceived_by", table.perceived_by_service ? "service" : "controller"},
                       {"request_id", table.request_id}});
       if (count == 0) return finish(RunEnd::cleared, "");
       if (summary_.trips >= trip_limit) return finish(RunEnd::trip_limit, "");

@@ -22,8 +22,7 @@ class ServicePlanner final : public Planner {
       if (config_.planner.input == PlanInput::object_map) {
         nlohmann::json scene = scene_;
         scene["objects"] = perceive_objects(frame, perception_);
-        PlannedTable table{client_.plan(scene), scene["objects"], client_.last_request_id()};
-        return table;
+        return {client_.plan(scene), scene["objects"], client_.last_request_id(), false};
       }
       client::ImageInput input;
       const std::vector<std::uint8_t> png = perception::encode_png(frame.colour);
@@ -38,7 +37,7 @@ class ServicePlanner final : public Planner {
         throw CellFault(FaultKind::planner_refused, "the plan of an image has no perceived_scene.objects");
       }
       nlohmann::json objects = answer["perceived_scene"]["objects"];
-      return {std::move(answer), std::move(objects), client_.last_request_id()};
+      return {std::move(answer), std::move(objects), client_.last_request_id(), true};
     } catch (const client::TransportError& e) {
       throw CellFault(FaultKind::planner, e.what());
     } catch (const client::ProblemError& e) {

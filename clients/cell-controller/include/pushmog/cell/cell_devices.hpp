@@ -85,6 +85,7 @@ struct PlannedTable {
   nlohmann::json plan;
   nlohmann::json objects = nlohmann::json::array();
   std::string request_id;
+  bool perceived_by_service = false;  // the answer carried the scene the service saw in the image
 };
 
 class Planner {
