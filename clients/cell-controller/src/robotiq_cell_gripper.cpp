@@ -1,3 +1,5 @@
+#include <thread>
+
 #include "pushmog/cell/hardware.hpp"
 #include "pushmog/drivers/robotiq/faults.hpp"
 #include "pushmog/drivers/robotiq/gripper.hpp"
@@ -7,6 +9,8 @@ namespace pushmog::cell {
 namespace {
 
 namespace robotiq = drivers::robotiq;
+
+constexpr std::chrono::milliseconds kSettlePoll{10};
 
 robotiq::GripperLink link_for(const std::string& device) {
   constexpr std::string_view tcp = "tcp://";
@@ -56,7 +60,23 @@ class RobotiqCellGripper final : public Gripper {
     return typed("close", [&] { return outcome(gripper_.close(config_.speed, config_.force, config_.motion_timeout)); });
   }
   bool holding() override {
-    return typed("object detection", [&] { return gripper_.object_detected(); });
+    return typed("object detection", [&] {
+      // Fingers that moved on after a contact (the object shifted, or slipped out) report gOBJ 0
+      // until they stop again: the answer is where they stop.
+      const auto deadline = std::chrono::steady_clock::now() + config_.motion_timeout;
+      for (;;) {
+        const robotiq::GripperStatus status = gripper_.status();
+        if (status.fault != robotiq::FaultCode::none) throw robotiq::GripperFault(status.fault, status.controller_fault);
+        if (status.state.object != robotiq::ObjectStatus::moving) {
+          return status.state.object == robotiq::ObjectStatus::contact_while_closing ||
+                 status.state.object == robotiq::ObjectStatus::contact_while_opening;
+        }
+        if (std::chrono::steady_clock::now() >= deadline) {
+          throw robotiq::WaitTimeout("the fingers to stop", config_.motion_timeout, status);
+        }
+        std::this_thread::sleep_for(kSettlePoll);
+      }
+    });
   }
 
  private:

@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "pushmog/drivers/robotiq/registers.hpp"
@@ -135,6 +136,33 @@ TEST_F(GripperModelTest, ClosingOnAnObjectStopsAtItsWidthWithCurrentGrowingWithF
   const int strong = contact_current(255);
   EXPECT_EQ(weak, 10);
   EXPECT_EQ(strong, 60);
+}
+
+// An object between the fingers until the test lets it slip out.
+class SlippingObject final : public sim::GripperBackend {
+ public:
+  std::optional<double> contact_opening(const sim::FingerStroke& stroke) override {
+    if (slipped || !stroke.closing()) return std::nullopt;
+    return 0.030;
+  }
+  bool still_holding(double) override { return !slipped; }
+  bool slipped = false;
+};
+
+TEST_F(GripperModelTest, ADroppedObjectLetsTheFingersCloseToTheRequestWithGobj3) {
+  activate();
+  const auto object = std::make_shared<SlippingObject>();
+  model_.set_backend(object);
+  write(go(255));
+  now_ += 2s;
+  ASSERT_EQ(status().state.object, rq::ObjectStatus::contact_while_closing);
+  object->slipped = true;
+  now_ += 1ms;
+  EXPECT_EQ(status().state.object, rq::ObjectStatus::moving);
+  now_ += 2s;
+  const rq::GripperStatus dropped = status();
+  EXPECT_EQ(dropped.state.object, rq::ObjectStatus::at_position);
+  EXPECT_EQ(dropped.position, rq::OpeningCalibration().closed_position());  // the fingers touch
 }
 
 TEST_F(GripperModelTest, OpeningIntoABoreStopsWithGobj1) {

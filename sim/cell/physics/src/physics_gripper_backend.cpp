@@ -19,4 +19,6 @@ std::optional<double> PhysicsGripperBackend::contact_opening(const robotiq::Fing
   return std::nullopt;
 }
 
+bool PhysicsGripperBackend::still_holding(double opening_m) { return table_->hand().opening > opening_m - kLostM; }
+
 }  // namespace pushmog::sim::cell

@@ -96,7 +96,12 @@ void GripperModel::advance(SimTime now) {
       start_motion(done);
     }
   }
-  if (!motion_) return;
+  if (!motion_) {
+    if (object_ == ObjectStatus::contact_while_closing && !backend_->still_holding(options_.fingers.opening_at(position_))) {
+      start_motion(now);
+    }
+    return;
+  }
   const double distance = std::abs(motion_->stop - motion_->from);
   const double travelled = motion_->steps_per_s * seconds_between(motion_->start, now);
   if (travelled < distance) {

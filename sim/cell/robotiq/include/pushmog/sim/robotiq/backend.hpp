@@ -24,6 +24,13 @@ class GripperBackend {
   // reach its end. Fingers already touching at the start stop at from_opening_m. Called from the
   // simulator's transport threads, one call at a time.
   virtual std::optional<double> contact_opening(const FingerStroke& stroke) = 0;
+  // Whether the fingers, stopped on an object while closing at `opening_m`, still hold it. When
+  // it has slipped out, the fingers go on to the requested position and the gripper reports
+  // gOBJ 3, as a 2F-85 that drops its object does. Asked at each status update while held.
+  virtual bool still_holding(double opening_m) {
+    (void)opening_m;
+    return true;
+  }
 };
 
 // Nothing between the fingers.
