@@ -9,7 +9,6 @@
 #include <memory>
 #include <numbers>
 #include <string>
-#include <thread>
 
 #include "pushmog/drivers/robotiq/gripper.hpp"
 #include "pushmog/drivers/ur/ur_arm.hpp"
@@ -143,6 +142,18 @@ TEST_F(PhysicsGripper, ClosingOnAnObjectInTheWorldIsObjectWhileClosing) {
   EXPECT_NEAR(table_->hand().opening, 0.030, 0.0015);
   EXPECT_EQ(gripper.open(255, 255, 3s).result, rq::MotionResult::reached);
   EXPECT_NEAR(table_->hand().opening, 0.085, 0.001);
+}
+
+// Held while the squeezing pads stay where they stopped on the object; pads found closer than
+// that have lost it (the model then lets the fingers go on: gripper_model_test).
+TEST_F(PhysicsGripper, HeldWhileThePadsStayOnTheObject) {
+  table_->place_hand({0.2, 0.2, 0.002, 0.0});
+  PhysicsGripperBackend backend(table_);
+  const auto contact = backend.contact_opening({0.085, 0.0, 0.15, 1.0});
+  ASSERT_TRUE(contact.has_value());
+  table_->drive_hand({0.2, 0.2, 0.002, 0.0}, 0.5);  // half a second of squeezing
+  EXPECT_TRUE(backend.still_holding(*contact));
+  EXPECT_FALSE(backend.still_holding(*contact + 2 * PhysicsGripperBackend::kLostM));
 }
 
 TEST_F(PhysicsGripper, ClosingOnNothingReachesTheEnd) {
