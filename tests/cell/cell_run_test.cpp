@@ -301,6 +301,17 @@ TEST(CellRun, TheTripLimitEndsTheRun) {
   expect_all_accounted(s);
 }
 
+TEST(CellRun, AnErrorThatIsNoCellFaultIsStillASafeStop) {
+  Story story(4);
+  story.planner.defect_at_call = 2;
+  const RunSummary s = story.run();
+  EXPECT_EQ(s.end, RunEnd::stopped);
+  EXPECT_EQ(s.reason, "internal: a defect");
+  EXPECT_EQ(story.arm.stops, 1);
+  EXPECT_EQ(story.lines().back()["event"], "summary");
+  expect_all_accounted(s);
+}
+
 TEST(CellRun, AStopRequestIsASafeStop) {
   Story story(4);
   const std::atomic<bool> stop{true};

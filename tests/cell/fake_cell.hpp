@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -202,6 +203,7 @@ class FakePlanner final : public Planner {
     ++calls;
     if (failures.contains(calls)) throw CellFault(FaultKind::planner, "Connection refused");
     if (unusable_pictures.contains(calls)) throw CellFault(FaultKind::camera, "HTTP 422 /image: no markers found");
+    if (calls == defect_at_call) throw std::logic_error("a defect");
     nlohmann::json objects = nlohmann::json::array();
     for (const FakeObject& o : table_.objects) {
       objects.push_back({{"id", o.id},
@@ -250,6 +252,7 @@ class FakePlanner final : public Planner {
 
   std::set<int> failures;           // call numbers (from 1) that find no service
   std::set<int> unusable_pictures;  // call numbers whose picture the service cannot use
+  int defect_at_call = -1;          // this call throws what no cell fault is
   int calls = 0;
 
  private:

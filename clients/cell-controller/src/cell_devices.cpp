@@ -30,6 +30,8 @@ const char* to_string(FaultKind kind) {
       return "planner_refused";
     case FaultKind::interrupted:
       return "interrupted";
+    case FaultKind::internal:
+      return "internal";
   }
   return "?";
 }

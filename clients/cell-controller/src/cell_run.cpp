@@ -134,6 +134,11 @@ RunSummary CellRun::run() {
         return finish(RunEnd::stopped, std::string(to_string(fault.kind())) + ": " + fault.what());
       }
       if (!recover(fault)) return finish(RunEnd::stopped, std::string(to_string(fault.kind())) + ": " + fault.what());
+    } catch (const std::exception& e) {
+      // Not a fault of the cell's but a defect here: the arm is stopped all the same.
+      const CellFault fault(FaultKind::internal, e.what());
+      report_fault(fault, "stop");
+      return finish(RunEnd::stopped, std::string("internal: ") + e.what());
     }
   }
 }
@@ -209,7 +214,7 @@ void CellRun::execute_trip(const PlanView& plan) {
         execute(a);
       }
       ++summary_.pushes;
-      report("push", {{"trip", summary_.trips + 1},
+      report("push", {{"trip", current_trip()},
                       {"object", push->object},
                       {"start", {push->start.x, push->start.y}},
                       {"end", {push->end.x, push->end.y}},
@@ -300,8 +305,9 @@ bool CellRun::wait_for_operator(FaultKind kind) {
         continue;
       }
     } catch (const CellFault& refused) {
-      // The controller refuses to unlock within its hold after the stop: keep waiting.
-      if (!told) report("waiting", {{"for", "unlock"}, {"message", refused.what()}});
+      // The controller refuses to unlock within its hold after the stop, or cannot be asked
+      // right now: keep waiting until the deadline.
+      if (!told) report("waiting", {{"for", "the operator"}, {"message", refused.what()}});
       told = true;
     }
     if (devices_.clock.now() >= deadline) {

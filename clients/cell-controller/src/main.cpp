@@ -125,5 +125,8 @@ int main(int argc, char** argv) {
   } catch (const PlanFormatError& e) {
     report.event("fault", {{"kind", "planner_refused"}, {"message", e.what()}, {"resolution", "stop"}}, clock.now());
     return kExitStopped;
+  } catch (const std::exception& e) {
+    report.event("fault", {{"kind", "internal"}, {"message", e.what()}, {"resolution", "stop"}}, clock.now());
+    return kExitStopped;
   }
 }

@@ -146,6 +146,14 @@ SimulatedCell::SimulatedCell(SimulatedCellOptions options) : options_(std::move(
   gripper_options.model = options_.gripper_model;
   gripper_options.slave_id = options_.gripper_slave_id;
   gripper_options.tcp_port = options_.gripper_tcp_port;
+  if (options_.time_scale != 1.0) {
+    // The fingers keep the arm's pace: the device's clock runs time_scale times the wall's.
+    const auto origin = std::chrono::steady_clock::now();
+    gripper_options.clock = [origin, scale = options_.time_scale] {
+      const auto wall = std::chrono::steady_clock::now() - origin;
+      return origin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(wall * scale);
+    };
+  }
   if (physics_) {
     gripper_options.backend = std::make_shared<PhysicsGripperBackend>(physics_);
   } else if (options_.gripper_object_width_m) {

@@ -28,6 +28,7 @@ enum class FaultKind {
   planner,          // the planning service did not answer, or answered 5xx
   planner_refused,  // the service refused the request (4xx) or answered something unreadable
   interrupted,      // SIGINT or SIGTERM: the operator ends the run
+  internal,         // an error of the controller's own (a defect): stopped like any other
 };
 
 const char* to_string(FaultKind kind);

@@ -50,7 +50,7 @@ struct RunSummary {
   int unaccounted = 0;
   int expected_transported = 0;  // the plans' expected counts of the grasps made
   int pushes = 0;
-  int empty_grasps = 0;  // the gripper closed on nothing
+  int empty_grasps = 0;  // trips that transported nothing: closed on nothing, or lost it on the way
   int faults = 0;  // fault events, the retried ones included
   double motion_seconds = 0.0;  // arm and gripper
   double capture_seconds = 0.0;

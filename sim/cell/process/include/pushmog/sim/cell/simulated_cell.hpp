@@ -99,7 +99,8 @@ struct SimulatedCellOptions {
 
   // 5.x: e-Series (500 Hz); 3.x: CB3 (125 Hz). The Dashboard reports the same version.
   drivers::ur::RtdeControllerVersion controller_version{5, 12, 2, 0};
-  // Simulated seconds per wall-clock second for the arm and the control program.
+  // Simulated seconds per wall-clock second for the arm, the control program and the gripper's
+  // fingers (the Dashboard's protective-stop hold and the camera stay on the wall's clock).
   double time_scale = 1.0;
   std::chrono::milliseconds protective_stop_hold{5000};
   // Start powered on with the brakes released (robot mode RUNNING), as a cell ready to work;
