@@ -86,6 +86,12 @@ TEST(CellConfig, EveryMistakeIsNamedByItsPointer) {
   EXPECT_EQ(problems.size(), 7u) << ::testing::PrintToString(problems);
 }
 
+TEST(CellConfig, APlannerUrlTheClientCannotUseIsRefused) {
+  nlohmann::json c = minimal();
+  c["planner"]["url"] = "ftp://planner:8080";
+  EXPECT_TRUE(mentions(problems_of(c), "/planner/url: "));
+}
+
 TEST(CellConfig, AnInvertedBoxOrCalibrationIsRefused) {
   nlohmann::json c = minimal();
   c["safety"]["workspace_box"]["min"] = {0.7, 0.0, 0.0};

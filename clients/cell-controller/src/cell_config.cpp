@@ -2,6 +2,7 @@
 
 #include "pushmog/api/errors.hpp"
 #include "pushmog/cell/planning_request.hpp"
+#include "pushmog/client/client_options.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -157,6 +158,11 @@ constexpr double kHour = 3600.0;
 
 void read_planner(Section s, PlannerConfig& c) {
   s.string("url", c.url, true);
+  try {
+    client::parse_base_url(c.url);
+  } catch (const std::invalid_argument& e) {
+    s.fail("url", e.what());
+  }
   s.choice("input", c.input, {{"image", PlanInput::image}, {"object-map", PlanInput::object_map}});
   s.string("policy", c.policy);
   if (const json* r = s.raw("request")) {
