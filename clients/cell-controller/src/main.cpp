@@ -35,15 +35,17 @@ int dry_run(const CellConfig& config, RunReport& report, Clock& clock) {
                clock.now());
   const TableFrame frame(config.table.to_robot);
   JawState jaw{config.home.yaw};
+  bool safe = true;
   for (const CellAction& action : plan_actions(config, plan, jaw)) {
     nlohmann::ordered_json fields = action_json(action, frame);
     const Point3 base = frame.to_base(action.position);
     if (action.kind == CellAction::Kind::move && !box_contains(config.safety.box, base)) {
       fields["unsafe"] = "outside the safety box: the run would stop here";
+      safe = false;
     }
     report.event("dry_run", fields, clock.now());
   }
-  return kExitCleared;
+  return safe ? kExitCleared : kExitStopped;
 }
 
 int run(const CellConfig& config, RunReport& report, Clock& clock) {
