@@ -64,6 +64,12 @@ if [[ $scenario == dry-run ]]; then
   check "nothing outside the safety box" jq -e -s 'all(.[]; has("unsafe") | not)' "$REPORT"
   check_eq "the arm did not move" "$before" "$(sim_state | jq -c '.controller.actual_tcp_pose')"
   check_eq "every object still on the table" "$objects" "$(sim_state | jq '.world.counts.on_table')"
+  # A box that leaves the bin out: the dry run marks the carries and says the run would stop.
+  jq '.safety.workspace_box.max[0] = (.table.bin[0] + .table.to_robot.translation[0] - 0.05)' "$WORK/cell.json" > "$WORK/tight.json"
+  "$CELL_BIN" --config "$WORK/tight.json" --dry-run > "$WORK/tight.jsonl" 2> /dev/null
+  check_eq "a move outside the box: exit 2" 2 "$?"
+  check "the carries are marked" jq -e -s 'any(.[]; .label == "grasp: 6 carry to the bin" and has("unsafe"))' \
+    "$WORK/tight.jsonl"
   finish
 fi
 start_cell

@@ -154,7 +154,8 @@ struct CellConfig {
 };
 
 // Throws ConfigError listing every problem: unknown keys, wrong types, values out of range,
-// missing endpoints, a home or bin outside the safety box.
+// missing endpoints, a planner URL or planning request the service would not take. Whether the
+// moves stay in the safety box is checked move by move (the run stops, a dry run marks them).
 CellConfig parse_cell_config(const nlohmann::json& json);
 // Reads and parses the file; ConfigError also for a file that cannot be read or is not JSON.
 CellConfig load_cell_config(const std::filesystem::path& path);
