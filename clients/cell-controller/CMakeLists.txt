@@ -1,4 +1,3 @@
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # pushmog-cell: the cell controller (issue 7). The library holds everything but main, so that
 # the tests drive the run with fakes and the real adapters alike.
 add_library(pushmog_cell STATIC
@@ -17,7 +16,7 @@ add_library(pushmog_cell STATIC
   src/ur_cell_arm.cpp)
 target_include_directories(pushmog_cell PUBLIC include)
 target_link_libraries(pushmog_cell
-  PUBLIC pushmog_planner pushmog_api pushmog_camera pushmog_rtde nlohmann_json::nlohmann_json Eigen3::Eigen
+  PUBLIC pushmog_planner pushmog_api pushmog_camera pushmog_ur_frames nlohmann_json::nlohmann_json
   PRIVATE pushmog_ur_arm pushmog_robotiq pushmog_perception pushmog_client)
 
 add_executable(pushmog-cell src/main.cpp)

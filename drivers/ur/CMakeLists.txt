@@ -22,3 +22,10 @@ include(${CMAKE_CURRENT_LIST_DIR}/script.cmake)
 add_library(pushmog_ur_arm STATIC src/ur_arm.cpp)
 target_include_directories(pushmog_ur_arm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushmog_ur_arm PUBLIC pushmog_rtde pushmog_dashboard pushmog_ur_script)
+
+# The table in front of the arm and the jaw's TCP poses over it (the controller's and the
+# simulated cell's one convention).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(pushmog_ur_frames STATIC src/table_frame.cpp)
+target_include_directories(pushmog_ur_frames PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pushmog_ur_frames PUBLIC pushmog_rtde Eigen3::Eigen)

@@ -14,4 +14,5 @@ add_library(pushmog_sim_physics STATIC
 target_include_directories(pushmog_sim_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushmog_sim_physics
   PUBLIC pushmog_sim_world pushmog_sim_program pushmog_sim_gripper pushmog_sim_camera_endpoint
-         nlohmann_json::nlohmann_json)
+         nlohmann_json::nlohmann_json
+  PRIVATE pushmog_ur_frames)

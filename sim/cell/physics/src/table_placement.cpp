@@ -1,36 +1,28 @@
 #include "pushmog/sim/cell/table_placement.hpp"
 
-#include <cmath>
-#include <numbers>
-
-#include "pushmog/sim/program/arm_kinematics.hpp"
+#include "pushmog/drivers/ur/table_frame.hpp"
 
 namespace pushmog::sim::cell {
 
 namespace {
 
-Eigen::Matrix3d rz(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
-
-Eigen::Vector3d origin(const TablePlacement& placement) { return {placement.x, placement.y, placement.z}; }
+drivers::ur::TableFrame frame(const TablePlacement& placement) {
+  return drivers::ur::TableFrame({{placement.x, placement.y, placement.z}, {0.0, 0.0, placement.yaw}});
+}
 
 }  // namespace
 
 Eigen::Isometry3d tcp_transform(const TablePlacement& placement, const TableTcp& tcp) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = origin(placement) + rz(placement.yaw) * Eigen::Vector3d(tcp.x, tcp.y, tcp.z);
-  t.linear() = rz(placement.yaw + tcp.jaw_yaw) * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
-  return t;
+  return frame(placement).tool_transform({tcp.x, tcp.y, tcp.z}, tcp.jaw_yaw);
 }
 
 drivers::ur::Vector6d tcp_pose(const TablePlacement& placement, const TableTcp& tcp) {
-  return program::transform_to_pose(tcp_transform(placement, tcp));
+  return frame(placement).tool_pose({tcp.x, tcp.y, tcp.z}, tcp.jaw_yaw);
 }
 
 TableTcp table_tcp(const TablePlacement& placement, const Eigen::Isometry3d& base_tcp) {
-  const Eigen::Vector3d p = rz(-placement.yaw) * (base_tcp.translation() - origin(placement));
-  const Eigen::Vector3d jaw = base_tcp.linear().col(0);
-  const double yaw = std::remainder(std::atan2(jaw.y(), jaw.x()) - placement.yaw, 2.0 * std::numbers::pi);
-  return {p.x(), p.y(), p.z(), yaw == -std::numbers::pi ? std::numbers::pi : yaw};
+  const drivers::ur::ToolInTable tool = frame(placement).to_table(base_tcp);
+  return {tool.position[0], tool.position[1], tool.position[2], tool.jaw_yaw};
 }
 
 }  // namespace pushmog::sim::cell

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pushmog/drivers/ur/table_frame.hpp"
 #include "pushmog/planner/scene.hpp"
 
 namespace pushmog::cell {
@@ -84,12 +85,9 @@ struct CameraConfig {
   std::chrono::milliseconds retry_delay{500};
 };
 
-// The table frame in the robot's base frame: a translation and roll, pitch, yaw (rad, applied
-// as Rz(yaw) Ry(pitch) Rx(roll)), so that p_base = R p_table + t.
-struct TableToRobot {
-  std::array<double, 3> translation{};
-  std::array<double, 3> rpy{};
-};
+// The table frame in the robot's base frame: a translation and roll, pitch, yaw (rad), so that
+// p_base = Rz(yaw) Ry(pitch) Rx(roll) p_table + t.
+using TableToRobot = drivers::ur::TablePose;
 
 struct TableConfig {
   planner::Workspace workspace;

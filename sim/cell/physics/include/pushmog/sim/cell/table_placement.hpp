@@ -1,13 +1,10 @@
-// Where the physics world's table is in the robot's base frame, and the TCP convention that
-// maps the arm's tool onto the world's hand.
-//
-// The table frame is the scene's frame: x, y on the table, z up, the table top at z = 0. The
-// arm's TCP is the centre between the pad tips (the world's hand position: the pads' bottom
-// height), the tool pointing down, and the jaw axis (pad to pad, the world's hand yaw) is the
-// TCP frame's x axis. So a TCP at table point p with jaw yaw j is, in the base frame,
+// Where the physics world's table is in the robot's base frame (a flat table: a translation and
+// a turn about z), and the TCP over it in the world's terms: the world's hand position is the
+// TCP (the centre between the pad tips), its yaw the jaw axis. The convention itself is
+// drivers/ur's TableFrame, which the cell controller uses too: a TCP at table point p with jaw
+// yaw j is, in the base frame,
 //   position   t + Rz(placement.yaw) p,  t = (placement.x, placement.y, placement.z)
 //   rotation   R_base_tool = Rz(placement.yaw + j) Rx(pi)
-// The cell controller computes its poses with exactly this convention.
 #pragma once
 
 #include <Eigen/Geometry>
