@@ -115,6 +115,10 @@ paths:
           $ref: '#/components/responses/Internal'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/Overloaded'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/perceive:
@@ -170,6 +174,10 @@ paths:
           $ref: '#/components/responses/Internal'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/Overloaded'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/clusters:
@@ -216,6 +224,10 @@ paths:
           $ref: '#/components/responses/Internal'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/Overloaded'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/pushes:
@@ -274,6 +286,10 @@ paths:
           $ref: '#/components/responses/Internal'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/Overloaded'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/grasps:
@@ -333,6 +349,10 @@ paths:
           $ref: '#/components/responses/Internal'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/Overloaded'
         default:
           $ref: '#/components/responses/OtherError'
   /livez:
@@ -429,6 +449,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '500':
           $ref: '#/components/responses/Internal'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/openapi.json:
@@ -464,6 +486,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '500':
           $ref: '#/components/responses/Internal'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/version:
@@ -489,6 +513,8 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '500':
           $ref: '#/components/responses/Internal'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -685,6 +711,37 @@ components:
                 message: not convex (reflex vertex 2)
               - pointer: /gripper/pad_width
                 message: must be a positive number (metres)
+    Unauthorized:
+      description: |
+        The server runs with a bearer token (`--token-file`, `PUSHMOG_TOKEN`) and the request had
+        none, or another (`type` .../unauthorized). Only `/livez` and `/readyz` are open.
+      headers:
+        X-Request-ID:
+          $ref: '#/components/headers/RequestId'
+        WWW-Authenticate:
+          description: '`Bearer`, with `error="invalid_token"` when a wrong token was sent (RFC 6750).'
+          schema:
+            type: string
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    Overloaded:
+      description: |
+        `--max-inflight` planning and perception requests are already being served: refused at
+        once, before the body is read (`type` .../overloaded). Retry after the given seconds.
+      headers:
+        X-Request-ID:
+          $ref: '#/components/headers/RequestId'
+        Retry-After:
+          description: Seconds to wait before retrying.
+          schema:
+            type: integer
+            minimum: 1
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
     Unavailable:
       description: |
         `deadline_ms` ran out before the plan was done (`type` .../deadline-exceeded), or the

@@ -1,7 +1,9 @@
 # pushmog-server: the planning service (cpp-httplib routes over the api/ contract).
 add_library(pushmog_server STATIC
+  src/bearer_auth.cpp
   src/config.cpp
   src/http_hooks.cpp
+  src/inflight_limit.cpp
   src/log.cpp
   src/metrics_registry.cpp
   src/perception_routes.cpp
@@ -13,6 +15,7 @@ add_library(pushmog_server STATIC
   src/routes.cpp
   src/server.cpp
   src/service.cpp
+  src/token_source.cpp
 )
 target_include_directories(pushmog_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pushmog_server PUBLIC pushmog_api PRIVATE pushmog_openapi PkgConfig::HTTPLIB)

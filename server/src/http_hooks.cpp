@@ -1,5 +1,5 @@
 // The hooks cpp-httplib runs around every request: pre-routing (request id, arrival time, the
-// bodies it would not read), the error hook (a problem body for whatever the HTTP layer refused
+// bearer token, the bodies it would not read), the error hook (a problem body for whatever the HTTP layer refused
 // by itself: unknown paths and methods, unreadable requests) and the logger (access log and
 // metrics).
 // The error hook and the logger run outside cpp-httplib's exception guard, where an escaping
@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "pushmog/server/bearer_auth.hpp"
 #include "request_body.hpp"
 #include "route_table.hpp"
 #include "service.hpp"
@@ -39,6 +40,28 @@ std::optional<std::uint64_t> unread_body_length(const httplib::Request& req) {
   return length > 0 ? std::optional(length) : std::nullopt;
 }
 
+bool declares_body(const httplib::Request& req) {
+  if (req.has_header("Transfer-Encoding")) return true;
+  const std::string declared = req.get_header_value("Content-Length");
+  return !declared.empty() && declared != "0";
+}
+
+// The 401 problem when the server has a token and the request needs it but lacks it; the
+// token itself is in neither the answer nor the log.
+std::optional<Problem> unauthorised(const Service& service, const httplib::Request& req, httplib::Response& res) {
+  if (!service.config.token) return std::nullopt;
+  const RouteSpec* route = find_route(request_path(req));
+  if (route != nullptr && route->access == Access::open) return std::nullopt;
+  if (!req.has_header("Authorization")) {
+    res.set_header("WWW-Authenticate", "Bearer");
+    return make_problem(ProblemKind::unauthorized, "this route needs an Authorization: Bearer header");
+  }
+  if (bearer_matches(req.get_header_value("Authorization"), *service.config.token)) return std::nullopt;
+  // RFC 6750, section 3.1: credentials were sent, and they are wrong.
+  res.set_header("WWW-Authenticate", R"(Bearer error="invalid_token")");
+  return make_problem(ProblemKind::unauthorized, "the Authorization header does not hold this service's bearer token");
+}
+
 httplib::Server::HandlerResponse begin_exchange(Service& service, const httplib::Request& req,
                                                 httplib::Response& res) {
   // The request is its own non-const object, handed to this hook as const. Every answer is
@@ -53,6 +76,12 @@ httplib::Server::HandlerResponse begin_exchange(Service& service, const httplib:
   const std::string sent = req.get_header_value("X-Request-ID");
   exchange.request_id = is_valid_request_id(sent) ? sent : service.ids.next();
   res.set_header("X-Request-ID", exchange.request_id);
+  if (const std::optional<Problem> refusal = unauthorised(service, req, res)) {
+    // Answered before cpp-httplib reads any body, which would be parsed as the next request.
+    if (declares_body(req)) res.set_header("Connection", "close");
+    answer_problem(service, req, res, *refusal);
+    return httplib::Server::HandlerResponse::Handled;
+  }
   if (const std::optional<std::uint64_t> unread = unread_body_length(req)) {
     // Left in the stream, the body would be parsed as the connection's next request: the
     // client is told to close it. An oversized one is refused as on any other route.

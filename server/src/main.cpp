@@ -1,13 +1,17 @@
 // pushmog-server: the planning service. Exit codes: 0 after a clean shutdown (SIGINT or
-// SIGTERM), 1 when the listener cannot be opened or fails, 2 for bad flags or environment.
+// SIGTERM), 1 when the listener cannot be opened or fails, 2 for bad flags or environment
+// (a token file that cannot be read is one).
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -15,6 +19,7 @@
 
 #include "pushmog/server/config.hpp"
 #include "pushmog/server/server.hpp"
+#include "pushmog/server/token_source.hpp"
 
 namespace {
 
@@ -31,6 +36,11 @@ unsigned default_threads() {
   return std::max(16u, 4 * (cores == 0 ? 1 : cores));
 }
 
+std::optional<std::string> environment(const char* name) {
+  const char* value = std::getenv(name);
+  return value == nullptr ? std::nullopt : std::optional<std::string>(value);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,6 +49,10 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   std::int64_t max_objects = static_cast<std::int64_t>(config.limits.max_objects);
   std::int64_t max_vertices = static_cast<std::int64_t>(config.limits.max_vertices);
+  std::string token_file;
+  std::int64_t read_timeout = config.read_timeout.count();
+  std::int64_t write_timeout = config.write_timeout.count();
+  std::int64_t keep_alive_timeout = config.keep_alive_timeout.count();
 
   CLI::App app{"pushmog-server: the Push-MOG planning service over HTTP/JSON"};
   app.add_option("--host", config.host, "Address to listen on")->envname("PUSHMOG_HOST")->capture_default_str();
@@ -76,6 +90,31 @@ int main(int argc, char** argv) {
       ->envname("PUSHMOG_MAX_VERTICES")
       ->check(CLI::Range(std::int64_t{3}, std::int64_t{100'000}))
       ->capture_default_str();
+  app.add_option("--max-inflight", config.max_inflight,
+                 "Planning and perception requests worked on at once; more are 429 (default: --threads)")
+      ->envname("PUSHMOG_MAX_INFLIGHT")
+      ->check(CLI::Range(1u, 1024u));
+  const CLI::Option* token_file_option =
+      app.add_option("--token-file", token_file, "File holding the bearer token every route but the probes then needs")
+          ->envname("PUSHMOG_TOKEN_FILE");
+  app.add_option("--read-timeout", read_timeout, "Seconds a read from a client may wait; longer closes the connection")
+      ->envname("PUSHMOG_READ_TIMEOUT")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{3600}))
+      ->capture_default_str();
+  app.add_option("--write-timeout", write_timeout,
+                 "Seconds a write to a client may wait; longer closes the connection")
+      ->envname("PUSHMOG_WRITE_TIMEOUT")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{3600}))
+      ->capture_default_str();
+  app.add_option("--keep-alive-timeout", keep_alive_timeout, "Seconds an idle keep-alive connection is kept")
+      ->envname("PUSHMOG_KEEP_ALIVE_TIMEOUT")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{3600}))
+      ->capture_default_str();
+  app.add_option("--keep-alive-max-count", config.keep_alive_max_count,
+                 "Requests on one connection before the server closes it")
+      ->envname("PUSHMOG_KEEP_ALIVE_MAX_COUNT")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1'000'000}))
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "error, warn, info (one line per request) or debug")
       ->envname("PUSHMOG_LOG_LEVEL")
       ->check(CLI::IsMember({"error", "warn", "info", "debug"}))
@@ -89,6 +128,17 @@ int main(int argc, char** argv) {
   config.log_level = *server::log_level_from_string(log_level);
   config.limits.max_objects = static_cast<std::size_t>(max_objects);
   config.limits.max_vertices = static_cast<std::size_t>(max_vertices);
+  config.read_timeout = std::chrono::seconds(read_timeout);
+  config.write_timeout = std::chrono::seconds(write_timeout);
+  config.keep_alive_timeout = std::chrono::seconds(keep_alive_timeout);
+  try {
+    // An empty PUSHMOG_TOKEN_FILE counts as set: it is refused rather than leaving the service open.
+    const std::optional<std::string> file = token_file_option->empty() ? std::nullopt : std::optional(token_file);
+    config.token = server::resolve_token(file, environment("PUSHMOG_TOKEN"));
+  } catch (const server::TokenError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return kExitUsage;
+  }
 
   // Blocked before any thread starts, so that every thread inherits the mask and the signals
   // wait for sigwait below instead of interrupting a request.

@@ -70,6 +70,13 @@ void MetricsRegistry::observe(Histograms& histograms, std::string_view route, do
   ++histogram.count;
 }
 
+void MetricsRegistry::count_overloaded(std::string_view route) {
+  const std::lock_guard lock(mutex_);
+  auto found = overloaded_.find(route);
+  if (found == overloaded_.end()) found = overloaded_.emplace(std::string(route), 0).first;
+  ++found->second;
+}
+
 void MetricsRegistry::request_started() {
   const std::lock_guard lock(mutex_);
   ++in_flight_;
@@ -94,6 +101,11 @@ std::string MetricsRegistry::render() const {
                     durations_);
   render_histograms(text, "pushmog_perception_duration_seconds",
                     "Time an image request's image took to decode and perceive.", perception_);
+  text += "# HELP pushmog_http_overloaded_total Requests refused (429) because --max-inflight were worked on.\n";
+  text += "# TYPE pushmog_http_overloaded_total counter\n";
+  for (const auto& [route, count] : overloaded_) {
+    text += "pushmog_http_overloaded_total{route=\"" + label_value(route) + "\"} " + std::to_string(count) + "\n";
+  }
   text += "# HELP pushmog_http_requests_in_flight HTTP requests being handled now.\n";
   text += "# TYPE pushmog_http_requests_in_flight gauge\n";
   text += "pushmog_http_requests_in_flight " + std::to_string(in_flight_) + "\n";

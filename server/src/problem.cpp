@@ -24,12 +24,14 @@ KindText text_of(ProblemKind kind) {
     case ProblemKind::malformed_json: return {400, "malformed-json", "Malformed JSON"};
     case ProblemKind::invalid_image: return {400, "invalid-image", "Invalid image"};
     case ProblemKind::bad_request: return {400, "bad-request", "Bad request"};
+    case ProblemKind::unauthorized: return {401, "unauthorized", "Unauthorized"};
     case ProblemKind::not_found: return {404, "not-found", "Not found"};
     case ProblemKind::method_not_allowed: return {405, "method-not-allowed", "Method not allowed"};
     case ProblemKind::payload_too_large: return {413, "payload-too-large", "Payload too large"};
     case ProblemKind::unsupported_media_type:
       return {415, "unsupported-media-type", "Unsupported media type"};
     case ProblemKind::invalid_request: return {422, "invalid-request", "Invalid request"};
+    case ProblemKind::overloaded: return {429, "overloaded", "Too many requests"};
     case ProblemKind::deadline_exceeded: return {503, "deadline-exceeded", "Deadline exceeded"};
     case ProblemKind::unavailable: return {503, "unavailable", "Service unavailable"};
     case ProblemKind::internal: return {500, "internal", "Internal server error"};

@@ -1,6 +1,7 @@
 // Every route the service answers, in one table: the HTTP layer registers handlers for them,
-// and the error hook reads it to tell an unknown path (404) from a wrong method (405, with the
-// Allow header) and to name routes in metrics without one time series per client-made path.
+// and the hooks read it to tell an unknown path (404) from a wrong method (405, with the Allow
+// header), to know which routes need the bearer token, and to name routes in metrics without
+// one time series per client-made path.
 #pragma once
 
 #include <array>
@@ -8,9 +9,16 @@
 
 namespace pushmog::server {
 
+// Whether a route needs the bearer token (when the server has one).
+enum class Access {
+  token,
+  open,  // the probes: an orchestrator checks them without a secret, and they tell nothing
+};
+
 struct RouteSpec {
   std::string_view path;
   std::string_view allow;  // the Allow header: httplib answers HEAD with the GET handler
+  Access access = Access::token;
 };
 
 inline constexpr std::string_view kPost = "POST";
@@ -22,8 +30,8 @@ inline constexpr std::array<RouteSpec, 10> kRoutes{{
     {"/v1/clusters", kPost},
     {"/v1/pushes", kPost},
     {"/v1/grasps", kPost},
-    {"/livez", kGet},
-    {"/readyz", kGet},
+    {"/livez", kGet, Access::open},
+    {"/readyz", kGet, Access::open},
     {"/metrics", kGet},
     {"/v1/openapi.json", kGet},
     {"/v1/version", kGet},

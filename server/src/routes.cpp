@@ -47,14 +47,32 @@ void answer_body_refusal(Service& service, const httplib::Request& req, httplib:
   answer_problem(service, req, res, problem);
 }
 
+// Refused before the body is read, which would cost the time the limit is there to save: the
+// client is told to close the connection, where the body's rest would be the next request.
+void answer_overloaded(Service& service, const httplib::Request& req, httplib::Response& res) {
+  service.metrics.count_overloaded(request_path(req));
+  res.set_header("Retry-After", "1");
+  res.set_header("Connection", "close");
+  answer_problem(service, req, res,
+                 make_problem(ProblemKind::overloaded, std::to_string(service.work.limit()) +
+                                                           " planning and perception requests are being worked on; "
+                                                           "retry, or ask another replica"));
+}
+
 BodyLimits body_limits(const ServerConfig& config) { return {config.max_body_bytes, config.max_image_bytes}; }
 
-// A route with a body: read it under the limits, then answer what `respond` makes of it.
+// A planning or perception route: admitted under --max-inflight, its body read under the
+// limits, then answered with what `respond` makes of it.
 template <typename Respond>
 httplib::Server::HandlerWithContentReader with_body(Service& service, BodyKinds kinds, Respond respond) {
   return [&service, kinds, respond](const httplib::Request& req, httplib::Response& res,
                                     const httplib::ContentReader& reader) {
     run_guarded(service, req, res, [&] {
+      const std::optional<InflightLimit::Slot> slot = service.work.try_acquire();
+      if (!slot) {
+        answer_overloaded(service, req, res);
+        return;
+      }
       // A request already being handled when shutdown begins is in flight: it is answered.
       const bool after_shutdown = service.stopping;
       RequestBody body;

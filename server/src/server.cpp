@@ -32,7 +32,10 @@ Server::Server(ServerConfig config, std::ostream& log) : impl_(std::make_unique<
   // Content-Length that no route would take.
   http.set_payload_max_length(std::max(c.max_body_bytes, c.max_image_bytes));
   http.set_tcp_nodelay(true);  // without it a small answer waits 40 ms for the client's delayed ACK
+  http.set_read_timeout(c.read_timeout.count(), 0);
+  http.set_write_timeout(c.write_timeout.count(), 0);
   http.set_keep_alive_timeout(c.keep_alive_timeout.count());
+  http.set_keep_alive_max_count(c.keep_alive_max_count);
   add_hooks(http, impl_->service);
   add_routes(http, impl_->service);
 }

@@ -48,6 +48,7 @@ Service::Service(ServerConfig config_, std::ostream& log_stream)
     : config(std::move(config_)),
       log(config.log_level, log_stream),
       metrics(PUSHMOG_VERSION),
+      work(config.max_inflight == 0 ? config.threads : config.max_inflight),
       version_json(server::version_json()) {}
 
 Exchange& current_exchange() {

@@ -1,5 +1,5 @@
-// What every request's handling shares: the configuration, the log, the metrics, the id
-// generator and whether shutdown has begun. Nothing in it depends on an earlier request's
+// What every request's handling shares: the configuration, the log, the metrics, the places for
+// planning and perception requests, the id generator and whether shutdown has begun. Nothing in it depends on an earlier request's
 // content: the service is stateless.
 #pragma once
 
@@ -11,6 +11,7 @@
 #include <httplib.h>
 
 #include "pushmog/server/config.hpp"
+#include "pushmog/server/inflight_limit.hpp"
 #include "pushmog/server/log.hpp"
 #include "pushmog/server/metrics_registry.hpp"
 #include "pushmog/server/problem.hpp"
@@ -24,6 +25,7 @@ struct Service {
   const ServerConfig config;
   Log log;
   MetricsRegistry metrics;
+  InflightLimit work;  // planning and perception requests, --max-inflight of them
   RequestIdGenerator ids;
   std::atomic<bool> stopping{false};
   const std::string version_json;  // GET /v1/version: fixed at build time

@@ -1,5 +1,5 @@
 // What pushmog-server is started with: the listener, the worker pool, the input limits (bodies,
-// requests, images) and the log level. main() fills it from flags and PUSHMOG_* environment variables.
+// requests, images), the bearer token, the connection timeouts and the log level. main() fills it from flags and PUSHMOG_* environment variables.
 #pragma once
 
 #include <chrono>
@@ -27,9 +27,20 @@ struct ServerConfig {
   api::Limits limits;
   perception::ImageLimits image_limits;  // an image's sides and pixels, read before it is decoded
   LogLevel log_level = LogLevel::info;
+  // When set, every route but /livez and /readyz needs `Authorization: Bearer <token>`.
+  std::optional<std::string> token;
+  // Planning and perception requests worked on at once; more are refused (429). 0: `threads`,
+  // which never refuses, since each thread handles one request at a time.
+  unsigned max_inflight = 0;
+  // cpp-httplib's socket timeouts: a read or a write that waits longer ends the connection, so
+  // that a client that stalls cannot hold a worker. They bound each wait, not a whole request.
+  std::chrono::seconds read_timeout{5};
+  std::chrono::seconds write_timeout{5};
   // How long an idle keep-alive connection is kept. stop() waits for idle connections up to
   // this long, so tests lower it.
   std::chrono::seconds keep_alive_timeout{5};
+  // Requests on one connection before the server closes it.
+  std::size_t keep_alive_max_count = 5;
 };
 
 }  // namespace pushmog::server

@@ -1,5 +1,6 @@
 // The service's Prometheus metrics: requests by route, method and status, a latency histogram
-// per route, a histogram of perception's time per route, the requests in flight and the build.
+// per route, a histogram of perception's time per route, the requests refused as overloaded per
+// route, the requests in flight and the build.
 // Rendered as text exposition format 0.0.4.
 // Thread-safe: every request thread records into one registry.
 #pragma once
@@ -27,6 +28,8 @@ class MetricsRegistry {
   void observe_duration(std::string_view route, double seconds);
   // Decoding and perceiving an image request's image, seconds.
   void observe_perception(std::string_view route, double seconds);
+  // A planning or perception request refused (429) because --max-inflight were being worked on.
+  void count_overloaded(std::string_view route);
   void request_started();
   void request_finished();
 
@@ -50,6 +53,7 @@ class MetricsRegistry {
   std::map<std::tuple<std::string, std::string, int>, std::uint64_t> requests_;
   Histograms durations_;
   Histograms perception_;
+  std::map<std::string, std::uint64_t, std::less<>> overloaded_;
   std::int64_t in_flight_ = 0;
 };
 

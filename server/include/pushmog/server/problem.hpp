@@ -18,11 +18,13 @@ enum class ProblemKind {
   malformed_json,          // 400
   invalid_image,           // 400: an image or depth part that will not be decoded
   bad_request,             // 400: the request line or headers could not be read
+  unauthorized,            // 401: no bearer token, or not the service's
   not_found,               // 404
   method_not_allowed,      // 405
   payload_too_large,       // 413
   unsupported_media_type,  // 415
   invalid_request,         // 422
+  overloaded,              // 429: --max-inflight requests are being worked on
   deadline_exceeded,       // 503
   unavailable,             // 503: shutting down
   internal,                // 500
