@@ -81,6 +81,9 @@ case $scenario in
     check_eq "end" '"cleared"' "$(summary | jq '.end')"
     check_eq "nothing left on the table" 0 "$(summary | jq '.on_table')"
     check "OpT above 1" report_has '.event == "summary" and .opt > 1'
+    trips=$(summary | jq '.trips')
+    check "and counted by the world's bin too" jq -e --argjson trips "$trips" '.world.counts.in_bin / $trips > 1' \
+      <(sim_state)
     check "no faults" report_has '.event == "summary" and .faults == 0'
     check "every table perceived by the service" jq -e -s \
       '[.[] | select(.event == "plan")] | length > 0 and all(.[]; .perceived_by == "service")' "$REPORT"

@@ -210,9 +210,12 @@ wait_for_event() {  # wait_for_event JQ_CONDITION [TIMEOUT_S]
 summary() { jq -c 'select(.event == "summary")' "$REPORT"; }
 report_has() { jq -e -s "any(.[]; $1)" "$REPORT" > /dev/null 2>&1; }  # report_has JQ_CONDITION
 
-# The report's books against the simulated world's: what it says went to the bin is in the bin,
-# what it says is on the table is, what it holds is in the hand, what it lost fell off, and
-# nothing is unaccounted for.
+# The report's books against the simulated world's. What the camera sees and the gripper holds
+# must agree exactly: on the table = on the table, in the gripper = in the hand. What left the
+# table must be all there: transported + lost = in the bin + dropped, and nothing unaccounted.
+# The split between the bin and the floor is as good as the controller can tell without seeing
+# the bin: an object that slips out over the floor on the way to the bin, while another is still
+# held, counts as transported (printed when it happens).
 check_books() {
   local s w
   s=$(summary)
@@ -221,8 +224,12 @@ check_books() {
   check_eq "nothing unaccounted" 0 "$(jq '.unaccounted' <<< "$s")"
   check_eq "objects initial = transported + lost + on table + in gripper" "$(jq '.objects_initial' <<< "$s")" \
     "$(jq '.transported + .lost + .on_table + .in_gripper' <<< "$s")"
-  check_eq "transported = in the bin" "$(jq '.in_bin' <<< "$w")" "$(jq '.transported' <<< "$s")"
   check_eq "on the table" "$(jq '.on_table' <<< "$w")" "$(jq '.on_table' <<< "$s")"
   check_eq "in the gripper" "$(jq '.in_hand' <<< "$w")" "$(jq '.in_gripper' <<< "$s")"
-  check_eq "lost = dropped" "$(jq '.dropped' <<< "$w")" "$(jq '.lost' <<< "$s")"
+  check_eq "off the table: transported + lost = in the bin + dropped" "$(jq '.in_bin + .dropped' <<< "$w")" \
+    "$(jq '.transported + .lost' <<< "$s")"
+  if [[ $(jq '.in_bin' <<< "$w") != "$(jq '.transported' <<< "$s")" ]]; then
+    echo "note: the world has $(jq '.in_bin' <<< "$w") in the bin and $(jq '.dropped' <<< "$w") dropped;" \
+      "the report says $(jq '.transported' <<< "$s") transported, $(jq '.lost' <<< "$s") lost"
+  fi
 }

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -227,10 +228,19 @@ TEST(Authentication, RightTokenIsServed) {
   const auto plan = post_scene(client, bearer(kToken));
   ASSERT_TRUE(plan);
   EXPECT_EQ(plan->status, 200) << plan->body;
-  const auto metrics = client.Get("/metrics", bearer(kToken));
+  // The access log and the counters are written once the answer has gone out, so the plan may
+  // reach /metrics a moment after its answer reached us.
+  const std::string counted = R"(route="/v1/plan",method="POST",status="200"})";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  httplib::Result metrics = client.Get("/metrics", bearer(kToken));
+  while (metrics && metrics->status == 200 && metrics->body.find(counted) == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    metrics = client.Get("/metrics", bearer(kToken));
+  }
   ASSERT_TRUE(metrics);
   EXPECT_EQ(metrics->status, 200);
-  EXPECT_NE(metrics->body.find(R"(route="/v1/plan",method="POST",status="200"})"), std::string::npos);
+  EXPECT_NE(metrics->body.find(counted), std::string::npos);
   EXPECT_EQ(running.log().find(kToken), std::string::npos);
 }
 
