@@ -5,28 +5,11 @@
 # endpoint, then SIGTERM and exit 0. Every wait is bounded.
 set -euo pipefail
 sim="$1"
-dir="$(mktemp -d)"
-pid=""
-cleanup() {
-  if [[ -n "$pid" ]] && kill -0 "$pid" 2>/dev/null; then kill -KILL "$pid" 2>/dev/null || true; fi
-  rm -rf "$dir"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; echo "--- stderr:" >&2; cat "$dir/err" >&2 || true; exit 1; }
+# shellcheck source=sim_process.sh
+source "$(dirname "$0")/sim_process.sh"
 
-"$sim" --rtde-port 0 --dashboard-port 0 --secondary-port 0 --realtime-port 0 --gripper-tcp-port 0 \
-       --camera-port 0 --control-port 0 --world kinematic --objects 5 --seed 3 >"$dir/out" 2>"$dir/err" &
-pid=$!
-for _ in $(seq 1 200); do
-  grep -qx ready "$dir/out" && break
-  kill -0 "$pid" 2>/dev/null || fail "pushmog-sim exited before ready"
-  sleep 0.05
-done
-grep -qx ready "$dir/out" || fail "no ready line within 10 s"
+start_sim --world kinematic --objects 5 --seed 3
 cat "$dir/out"
-
-value() { sed -n "s/^$1=//p" "$dir/out"; }
-port_of() { value "$1" | sed 's/.*://'; }
 for name in rtde dashboard secondary realtime gripper_tcp control; do
   p="$(port_of "$name")"
   [[ "$p" =~ ^[0-9]+$ && "$p" -gt 0 ]] || fail "$name: no port in '$(value "$name")'"
@@ -62,27 +45,11 @@ curl -fsS --max-time 5 "$control/faults" | grep -q '"camera-slow":{"ms":50}' || 
 code="$(curl -s --max-time 5 -o /dev/null -w "%{http_code}" -X POST -d "{}" "$control/faults/no-such-fault")"
 [[ "$code" == 404 ]] || fail "unknown fault answered $code"
 
-kill -TERM "$pid"
-status=0
-for _ in $(seq 1 200); do
-  kill -0 "$pid" 2>/dev/null || break
-  sleep 0.05
-done
-kill -0 "$pid" 2>/dev/null && fail "still running 10 s after SIGTERM"
-wait "$pid" || status=$?
-pid=""
-[[ "$status" == 0 ]] || fail "exit status $status after SIGTERM"
+stop_sim
 
 # Faults by flag: at the start, and one scheduled.
-"$sim" --rtde-port 0 --dashboard-port 0 --secondary-port 0 --realtime-port 0 --gripper-tcp-port 0 \
-       --camera-port 0 --control-port 0 --world kinematic --objects 3 --quiet --fieldbus --rtde-delay-ms 10 --gripper-silent \
-       --fault protective-stop@0.2s >"$dir/out" 2>"$dir/err" &
-pid=$!
-for _ in $(seq 1 200); do
-  grep -qx ready "$dir/out" && break
-  kill -0 "$pid" 2>/dev/null || fail "pushmog-sim (faults) exited before ready"
-  sleep 0.05
-done
+start_sim --world kinematic --objects 3 --quiet --fieldbus --rtde-delay-ms 10 --gripper-silent \
+          --fault protective-stop@0.2s
 control="http://127.0.0.1:$(port_of control)"
 faults="$(curl -fsS --max-time 5 "$control/faults")"
 for name in rtde-fieldbus rtde-slow gripper-silent; do
@@ -94,11 +61,7 @@ for _ in $(seq 1 100); do
   sleep 0.05
 done
 [[ -n "$stopped" ]] || fail "the scheduled protective stop did not come"
-kill -TERM "$pid"
-status=0
-wait "$pid" || status=$?
-pid=""
-[[ "$status" == 0 ]] || fail "exit status $status after SIGTERM (faults)"
+stop_sim
 
 # A bad flag is a usage error, not a crash.
 set +e

@@ -6,28 +6,11 @@
 set -euo pipefail
 sim="$1"
 scene="$2"
-dir="$(mktemp -d)"
-pid=""
-cleanup() {
-  if [[ -n "$pid" ]] && kill -0 "$pid" 2>/dev/null; then kill -KILL "$pid" 2>/dev/null || true; fi
-  rm -rf "$dir"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; echo "--- stderr:" >&2; cat "$dir/err" >&2 || true; exit 1; }
+# shellcheck source=../cell/sim_process.sh
+source "$(dirname "$0")/../cell/sim_process.sh"
 
-"$sim" --rtde-port 0 --dashboard-port 0 --secondary-port 0 --realtime-port 0 --gripper-tcp-port 0 \
-       --camera-port 0 --control-port 0 --scene "$scene" --table-pose=-0.35,0.25,0,0 --quiet \
-       >"$dir/out" 2>"$dir/err" &
-pid=$!
-for _ in $(seq 1 200); do
-  grep -qx ready "$dir/out" && break
-  kill -0 "$pid" 2>/dev/null || fail "pushmog-sim exited before ready"
-  sleep 0.05
-done
-grep -qx ready "$dir/out" || fail "no ready line within 10 s"
-
-value() { sed -n "s/^$1=//p" "$dir/out"; }
-control="http://127.0.0.1:$(value control | sed 's/.*://')"
+start_sim --scene "$scene" --table-pose=-0.35,0.25,0,0 --quiet
+control="http://127.0.0.1:$(port_of control)"
 state="$(curl -fsS --max-time 5 "$control/state")" || fail "GET /state"
 grep -q '"world":{' <<<"$state" || fail "no world in the state: $state"
 grep -q '"on_table":3' <<<"$state" || fail "not every object on the table: $state"
@@ -35,16 +18,7 @@ grep -q '"objects":{"a":{"fate":"on_table"' <<<"$state" || fail "no fate of obje
 curl -fsS --max-time 5 -o "$dir/snapshot.png" "$(value camera)" || fail "camera snapshot"
 [[ "$(head -c 4 "$dir/snapshot.png" | od -An -tx1 | tr -d ' ')" == "89504e47" ]] || fail "snapshot is not a PNG"
 
-kill -TERM "$pid"
-status=0
-for _ in $(seq 1 200); do
-  kill -0 "$pid" 2>/dev/null || break
-  sleep 0.05
-done
-kill -0 "$pid" 2>/dev/null && fail "still running 10 s after SIGTERM"
-wait "$pid" || status=$?
-pid=""
-[[ "$status" == 0 ]] || fail "exit status $status after SIGTERM"
+stop_sim
 
 set +e
 "$sim" --world nothing >/dev/null 2>&1
