@@ -12,8 +12,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PUSHMOG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PUSHMOG_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(PUSHMOG_BUILD_FUZZERS "Build the libFuzzer targets (clang; see scripts/sanitize.sh)" OFF)
+option(PUSHMOG_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (see scripts/sanitize.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(PUSHMOG_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PUSHMOG_SANITIZE needs clang (its ignore list): configure with CXX=clang++-14")
+  endif()
+  # Undefined behaviour aborts rather than printing and going on, so that a test (or a server a
+  # test started) that meets it fails.
+  set(pushmog_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${pushmog_sanitize_flags})
+  add_link_options(${pushmog_sanitize_flags})
+endif()
 
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CGAL REQUIRED)
@@ -23,6 +35,11 @@ find_package(PkgConfig REQUIRED)
 # OpenSSL/zlib/brotli defines (which change class layouts) match.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+# Before any directory: CMake writes a directory's tests only where testing is already enabled.
+if(PUSHMOG_BUILD_TESTS OR PUSHMOG_BUILD_BENCHMARKS)
+  enable_testing()
+endif()
+
 add_subdirectory(planner)
 add_subdirectory(api)
 add_subdirectory(server)
@@ -31,6 +48,5 @@ add_subdirectory(sim)
 add_subdirectory(clients)
 
 if(PUSHMOG_BUILD_TESTS OR PUSHMOG_BUILD_BENCHMARKS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

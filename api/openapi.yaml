@@ -119,6 +119,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '429':
           $ref: '#/components/responses/Overloaded'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/perceive:
@@ -178,6 +180,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '429':
           $ref: '#/components/responses/Overloaded'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/clusters:
@@ -228,6 +232,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '429':
           $ref: '#/components/responses/Overloaded'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/pushes:
@@ -290,6 +296,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '429':
           $ref: '#/components/responses/Overloaded'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/grasps:
@@ -353,6 +361,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '429':
           $ref: '#/components/responses/Overloaded'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
         default:
           $ref: '#/components/responses/OtherError'
   /livez:
@@ -738,6 +748,17 @@ components:
           schema:
             type: integer
             minimum: 1
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    RequestTimeout:
+      description: |
+        The request (headers and body) did not arrive within `--request-timeout` seconds
+        (`type` .../request-timeout); the connection is then closed.
+      headers:
+        X-Request-ID:
+          $ref: '#/components/headers/RequestId'
       content:
         application/problem+json:
           schema:

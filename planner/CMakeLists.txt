@@ -4,6 +4,11 @@ target_include_directories(pushmog_geometry_exact PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(pushmog_geometry_exact PRIVATE CGAL::CGAL)
 # CGAL's own headers trip -Wconversion/-Wshadow; the interface is ours and stays clean.
 target_compile_options(pushmog_geometry_exact PRIVATE -Wno-conversion -Wno-shadow -Wno-nonnull)
+if(PUSHMOG_SANITIZE)
+  # CGAL's own undefined behaviour, by design (see the list): the only TU that includes CGAL.
+  target_compile_options(pushmog_geometry_exact PRIVATE
+                         -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/scripts/sanitizer-ignorelist.txt)
+endif()
 
 add_library(pushmog_planner STATIC
   geometry/geometry.cpp

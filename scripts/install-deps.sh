@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# Installs the Debian packages in scripts/debian-packages.txt that are not installed yet.
+# Installs the Debian packages of the lists given (default: scripts/debian-packages.txt, what the build
+# and the tests need) that are not installed yet. The container images' runtime stages pass their
+# runtime lists (scripts/debian-runtime-packages*.txt).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-mapfile -t wanted < <(grep -v '^\s*#' "$here/debian-packages.txt" | grep -v '^\s*$')
+[ $# -gt 0 ] || set -- "$here/debian-packages.txt"
+for list in "$@"; do
+  [ -r "$list" ] || { echo "install-deps.sh: cannot read the package list $list" >&2; exit 2; }
+done
+mapfile -t wanted < <(cat "$@" | grep -v '^\s*#' | grep -v '^\s*$')
 missing=()
 for p in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,6 +2,7 @@
 add_library(pushmog_server STATIC
   src/bearer_auth.cpp
   src/config.cpp
+  src/connection_server.cpp
   src/http_hooks.cpp
   src/inflight_limit.cpp
   src/log.cpp

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+if(PUSHMOG_SANITIZE)
+  # Under the sanitizers the suites' own code compiles in half the time unoptimised, and what
+  # they run that costs is in the libraries, which keep the build type's optimisation.
+  add_compile_options(-O0)
+endif()
+
 # The independent plan checker the property tests share (exact CGAL geometry).
 add_library(pushmog_test_support STATIC support/plan_invariants.cpp)
 target_include_directories(pushmog_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -18,6 +24,11 @@ if(PUSHMOG_BUILD_TESTS)
   add_subdirectory(drivers)
   add_subdirectory(cell)
   add_subdirectory(e2e)
+  add_subdirectory(load)
+  add_subdirectory(deploy)
+endif()
+if(PUSHMOG_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(PUSHMOG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
@@ -33,7 +44,7 @@ endif()
 # contract test also node and npm). Registered only once the server target exists.
 if(PUSHMOG_BUILD_TESTS AND TARGET pushmog-server)
   set(pushmog_itest_dir ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-  foreach(pushmog_itest IN ITEMS routes cli_equivalence bad_input concurrency)
+  foreach(pushmog_itest IN ITEMS routes cli_equivalence bad_input concurrency hardening)
     add_test(NAME integration_${pushmog_itest}
              COMMAND ${pushmog_itest_dir}/${pushmog_itest}_test.sh $<TARGET_FILE:pushmog-server>
                      $<TARGET_FILE:pushmog> ${CMAKE_CURRENT_SOURCE_DIR}/data)

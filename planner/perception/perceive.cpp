@@ -48,6 +48,13 @@ constexpr std::size_t kMinDepthReadings = 10;
 // and a wall's edge is found to within this many pixels.
 constexpr double kHeightPriorSigma = 0.008;
 constexpr double kWallEdgeSigmaPx = 0.5;
+// A calibration is the client's: the workspace's corners may land anywhere. Beyond this many
+// pixels from the image's origin (the workspace reaching toward the camera's horizon) they do
+// not fit the region's integer pixel arithmetic, at 4 bits below the pixel.
+constexpr double kMaxCornerPixels = 1 << 20;
+// A workspace narrower or lower than this in the image has no room for an object, and too
+// little table for its colour model (fitted on a 4x reduced image).
+constexpr int kMinWorkspacePixels = 16;
 
 cv::Mat wrap(const ColourImage& image) {
   return cv::Mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bgr.data()));
@@ -283,7 +290,7 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
   std::vector<cv::Point2d> corners;
   for (const Vec2 corner : {lo, Vec2{hi.x, lo.y}, hi, Vec2{lo.x, hi.y}}) {
     const auto p = planner::apply_homography(table_to_image, corner);
-    if (!p || !std::isfinite(p->x) || !std::isfinite(p->y)) {
+    if (!p || !(std::abs(p->x) <= kMaxCornerPixels) || !(std::abs(p->y) <= kMaxCornerPixels)) {
       throw PerceptionError("calibration", PerceptionError::Reason::unusable,
                             "the workspace does not project into the image through this calibration");
     }
@@ -293,6 +300,12 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
   const cv::Rect roi = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, image.width, image.height);
   if (roi.area() == 0)
     throw PerceptionError("calibration", PerceptionError::Reason::unusable, "the workspace lies outside the image");
+  if (roi.width < kMinWorkspacePixels || roi.height < kMinWorkspacePixels) {
+    throw PerceptionError("calibration", PerceptionError::Reason::unusable,
+                          "the workspace covers only " + std::to_string(roi.width) + "x" + std::to_string(roi.height) +
+                              " pixels of the image through this calibration, too few to find objects in (at least " +
+                              std::to_string(kMinWorkspacePixels) + "x" + std::to_string(kMinWorkspacePixels) + ")");
+  }
 
   const cv::Mat colour = wrap(image)(roi);
   cv::Mat region = cv::Mat::zeros(roi.size(), CV_8U);
@@ -325,7 +338,12 @@ Perception perceive(const ColourImage& image, const DepthImage* depth, const Cal
   double pixels_per_m2 = 1e6;
   if (c0 && cx && cy) pixels_per_m2 = std::abs(planner::cross(*cx - *c0, *cy - *c0)) / 1e-4;
   const double metres_per_pixel = 1.0 / std::sqrt(pixels_per_m2);
-  const int min_pixels = std::max(12, static_cast<int>(0.25 * options.min_area * pixels_per_m2));
+  // No object has more pixels than the region: a calibration that blows a square centimetre up
+  // to millions of pixels asks for no more than that (nor one whose scale at the workspace's
+  // centre is NaN: std::min keeps its first argument then).
+  const double region_pixels = roi.area();
+  const int min_pixels =
+      std::max(12, static_cast<int>(std::min(region_pixels, 0.25 * options.min_area * pixels_per_m2)));
 
   cv::Mat labels, stats, centroids;
   const int count = cv::connectedComponentsWithStats(foreground, labels, stats, centroids, 8);

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "connection_server.hpp"
 #include "pushmog/server/bearer_auth.hpp"
 #include "request_body.hpp"
 #include "route_table.hpp"
@@ -62,6 +63,40 @@ std::optional<Problem> unauthorised(const Service& service, const httplib::Reque
   return make_problem(ProblemKind::unauthorized, "the Authorization header does not hold this service's bearer token");
 }
 
+// The request's arrival and id: the client's X-Request-ID when it is a valid one.
+void open_exchange(Service& service, const httplib::Request& req, httplib::Response& res) {
+  Exchange& exchange = current_exchange();
+  exchange.received = Clock::now();
+  exchange.open = true;
+  const std::string sent = req.get_header_value("X-Request-ID");
+  exchange.request_id = is_valid_request_id(sent) ? sent : service.ids.next();
+  res.set_header("X-Request-ID", exchange.request_id);
+}
+
+// A planning or perception request that --max-inflight would refuse now.
+bool would_be_overloaded(const Service& service, const httplib::Request& req) {
+  const RouteSpec* route = find_route(request_path(req));
+  return req.method == "POST" && route != nullptr && allows(*route, req.method) &&
+         service.work.taken() >= service.work.limit();
+}
+
+// cpp-httplib asks whether to invite the body (Expect: 100-continue) before the pre-routing
+// hook: a request that would be refused without its body read is refused here, so that the
+// client is spared sending it. Another answer (the final status) instead of 100 ends the
+// exchange, and the connection with it.
+int answer_expect_continue(Service& service, const httplib::Request& req, httplib::Response& res) {
+  std::optional<Problem> refusal = unauthorised(service, req, res);
+  if (!refusal && !would_be_overloaded(service, req)) return 100;
+  open_exchange(service, req, res);
+  if (refusal) {
+    res.set_header("Connection", "close");
+    answer_problem(service, req, res, *refusal);
+  } else {
+    answer_overloaded(service, req, res);
+  }
+  return res.status;
+}
+
 httplib::Server::HandlerResponse begin_exchange(Service& service, const httplib::Request& req,
                                                 httplib::Response& res) {
   // The request is its own non-const object, handed to this hook as const. Every answer is
@@ -70,12 +105,7 @@ httplib::Server::HandlerResponse begin_exchange(Service& service, const httplib:
   auto& request = const_cast<httplib::Request&>(req);
   request.ranges.clear();
   normalise_content_type(request);
-  Exchange& exchange = current_exchange();
-  exchange.received = Clock::now();
-  exchange.open = true;
-  const std::string sent = req.get_header_value("X-Request-ID");
-  exchange.request_id = is_valid_request_id(sent) ? sent : service.ids.next();
-  res.set_header("X-Request-ID", exchange.request_id);
+  open_exchange(service, req, res);
   if (const std::optional<Problem> refusal = unauthorised(service, req, res)) {
     // Answered before cpp-httplib reads any body, which would be parsed as the next request.
     if (declares_body(req)) res.set_header("Connection", "close");
@@ -100,25 +130,27 @@ bool is_http1_request_line(const httplib::Request& req) {
 
 // The problem for a status the HTTP layer set without a handler answering: the routes with a
 // body answer for themselves (routes.cpp), so what is left has none.
-Problem refused(const httplib::Request& req, httplib::Response& res) {
-  switch (res.status) {
-    case 404:
-      return unrouted_problem(req, res);
-    case 400:
-      // A method with no handler table: cpp-httplib refuses the ones outside its whitelist
-      // before reading the headers and TRACE and CONNECT after routing, both as 400.
-      if (has_no_handlers(req.method) && is_http1_request_line(req)) return unrouted_problem(req, res);
-      return make_problem(ProblemKind::bad_request, "the request could not be read as HTTP/1.1");
-    default:
-      return status_problem(res.status, "the request could not be answered");
+Problem refused(const Service& service, const httplib::Request& req, httplib::Response& res) {
+  if (request_time_limit_passed()) {
+    res.set_header("Connection", "close");  // what is left of the request would be read as the next
+    return request_timeout_problem(service.config.request_timeout);
   }
+  if (res.status == 404) return unrouted_problem(req, res);
+  // The HTTP layer stopped reading the request part way (after its request line, or in its
+  // headers): the rest would be read as the connection's next request.
+  res.set_header("Connection", "close");
+  if (res.status != 400) return status_problem(res.status, "the request could not be answered");
+  // A method with no handler table: cpp-httplib refuses the ones outside its whitelist before
+  // reading the headers and TRACE and CONNECT after routing, both as 400.
+  if (has_no_handlers(req.method) && is_http1_request_line(req)) return unrouted_problem(req, res);
+  return make_problem(ProblemKind::bad_request, "the request could not be read as HTTP/1.1");
 }
 
 httplib::Server::HandlerResponse answer_refusal(Service& service, const httplib::Request& req,
                                                 httplib::Response& res) {
   if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;  // a handler's answer
   try {
-    answer_problem(service, req, res, refused(req, res));
+    answer_problem(service, req, res, refused(service, req, res));
   } catch (...) {
     res.status = 500;
     res.set_content(R"({"type":"https://pushmog.dev/problems/internal","title":"Internal server error","status":500})",
@@ -133,6 +165,7 @@ LogLevel access_level(int status) {
 }
 
 void end_exchange(Service& service, const httplib::Request& req, const httplib::Response& res) {
+  if (res.get_header_value("Connection") == "close") close_connection_after_answer();
   Exchange& exchange = current_exchange();
   const std::string request_id = res.get_header_value("X-Request-ID");
   // A request refused before routing never opened an exchange; the one here is an earlier
@@ -165,6 +198,13 @@ void end_exchange(Service& service, const httplib::Request& req, const httplib::
 void add_hooks(httplib::Server& http, Service& service) {
   http.set_pre_routing_handler(
       [&service](const httplib::Request& req, httplib::Response& res) { return begin_exchange(service, req, res); });
+  http.set_expect_100_continue_handler([&service](const httplib::Request& req, httplib::Response& res) {
+    try {
+      return answer_expect_continue(service, req, res);
+    } catch (...) {
+      return 100;  // the request goes on to the hooks and the handler, which answer it
+    }
+  });
   // Wrapped explicitly: a lambda converts to both of set_error_handler's overloads.
   http.set_error_handler(httplib::Server::HandlerWithResponse(
       [&service](const httplib::Request& req, httplib::Response& res) { return answer_refusal(service, req, res); }));

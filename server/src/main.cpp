@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   std::int64_t read_timeout = config.read_timeout.count();
   std::int64_t write_timeout = config.write_timeout.count();
   std::int64_t keep_alive_timeout = config.keep_alive_timeout.count();
+  std::int64_t request_timeout = config.request_timeout.count();
 
   CLI::App app{"pushmog-server: the Push-MOG planning service over HTTP/JSON"};
   app.add_option("--host", config.host, "Address to listen on")->envname("PUSHMOG_HOST")->capture_default_str();
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
       ->envname("PUSHMOG_MAX_INFLIGHT")
       ->check(CLI::Range(1u, 1024u));
   const CLI::Option* token_file_option =
-      app.add_option("--token-file", token_file, "File holding the bearer token every route but the probes then needs")
+      app.add_option("--token-file", token_file, "File holding the bearer token every route but the probes then needs (or the token itself in PUSHMOG_TOKEN)")
           ->envname("PUSHMOG_TOKEN_FILE");
   app.add_option("--read-timeout", read_timeout, "Seconds a read from a client may wait; longer closes the connection")
       ->envname("PUSHMOG_READ_TIMEOUT")
@@ -104,6 +105,11 @@ int main(int argc, char** argv) {
   app.add_option("--write-timeout", write_timeout,
                  "Seconds a write to a client may wait; longer closes the connection")
       ->envname("PUSHMOG_WRITE_TIMEOUT")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{3600}))
+      ->capture_default_str();
+  app.add_option("--request-timeout", request_timeout,
+                 "Seconds a whole request may take to arrive (and its answer to be taken); longer is 408")
+      ->envname("PUSHMOG_REQUEST_TIMEOUT")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{3600}))
       ->capture_default_str();
   app.add_option("--keep-alive-timeout", keep_alive_timeout, "Seconds an idle keep-alive connection is kept")
@@ -131,9 +137,12 @@ int main(int argc, char** argv) {
   config.read_timeout = std::chrono::seconds(read_timeout);
   config.write_timeout = std::chrono::seconds(write_timeout);
   config.keep_alive_timeout = std::chrono::seconds(keep_alive_timeout);
+  config.request_timeout = std::chrono::seconds(request_timeout);
   try {
-    // An empty PUSHMOG_TOKEN_FILE counts as set: it is refused rather than leaving the service open.
-    const std::optional<std::string> file = token_file_option->empty() ? std::nullopt : std::optional(token_file);
+    // CLI11 takes an empty environment variable for an unset one; an empty PUSHMOG_TOKEN_FILE
+    // is refused rather than leaving the service open.
+    const std::optional<std::string> file =
+        token_file_option->empty() ? environment("PUSHMOG_TOKEN_FILE") : std::optional(token_file);
     config.token = server::resolve_token(file, environment("PUSHMOG_TOKEN"));
   } catch (const server::TokenError& error) {
     std::cerr << "error: " << error.what() << "\n";

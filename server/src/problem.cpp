@@ -25,6 +25,7 @@ KindText text_of(ProblemKind kind) {
     case ProblemKind::invalid_image: return {400, "invalid-image", "Invalid image"};
     case ProblemKind::bad_request: return {400, "bad-request", "Bad request"};
     case ProblemKind::unauthorized: return {401, "unauthorized", "Unauthorized"};
+    case ProblemKind::request_timeout: return {408, "request-timeout", "Request timeout"};
     case ProblemKind::not_found: return {404, "not-found", "Not found"};
     case ProblemKind::method_not_allowed: return {405, "method-not-allowed", "Method not allowed"};
     case ProblemKind::payload_too_large: return {413, "payload-too-large", "Payload too large"};
@@ -105,6 +106,12 @@ Problem make_problem(ProblemKind kind, std::string detail, std::vector<api::Fiel
 
 Problem status_problem(int status, std::string detail) {
   return {ProblemKind::other_status, status, std::move(detail), {}, {}};
+}
+
+Problem request_timeout_problem(std::chrono::seconds limit) {
+  const std::string seconds = std::to_string(limit.count());
+  return make_problem(ProblemKind::request_timeout, "the request did not arrive within " + seconds + " s",
+                      {{"", "not sent within the server's limit of " + seconds + " s for a whole request"}});
 }
 
 Problem problem_from_exception(std::exception_ptr error) {

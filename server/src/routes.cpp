@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "connection_server.hpp"
 #include "perception_routes.hpp"
 #include "planning_routes.hpp"
 #include "pushmog/api/openapi.hpp"
@@ -41,22 +42,11 @@ httplib::Server::Handler guarded(Service& service, Answer answer) {
 // where it would be parsed as the connection's next request: the client is told to close it.
 void answer_body_refusal(Service& service, const httplib::Request& req, httplib::Response& res,
                          const Problem& problem) {
-  if (problem.kind == ProblemKind::payload_too_large || problem.kind == ProblemKind::bad_request) {
+  if (problem.kind == ProblemKind::payload_too_large || problem.kind == ProblemKind::bad_request ||
+      problem.kind == ProblemKind::request_timeout) {
     res.set_header("Connection", "close");
   }
   answer_problem(service, req, res, problem);
-}
-
-// Refused before the body is read, which would cost the time the limit is there to save: the
-// client is told to close the connection, where the body's rest would be the next request.
-void answer_overloaded(Service& service, const httplib::Request& req, httplib::Response& res) {
-  service.metrics.count_overloaded(request_path(req));
-  res.set_header("Retry-After", "1");
-  res.set_header("Connection", "close");
-  answer_problem(service, req, res,
-                 make_problem(ProblemKind::overloaded, std::to_string(service.work.limit()) +
-                                                           " planning and perception requests are being worked on; "
-                                                           "retry, or ask another replica"));
 }
 
 BodyLimits body_limits(const ServerConfig& config) { return {config.max_body_bytes, config.max_image_bytes}; }
@@ -77,7 +67,9 @@ httplib::Server::HandlerWithContentReader with_body(Service& service, BodyKinds 
       const bool after_shutdown = service.stopping;
       RequestBody body;
       if (std::optional<Problem> refusal = read_body(req, res, reader, kinds, body_limits(service.config), body)) {
-        answer_body_refusal(service, req, res, *refusal);
+        answer_body_refusal(service, req, res,
+                            request_time_limit_passed() ? request_timeout_problem(service.config.request_timeout)
+                                                        : *refusal);
       } else if (after_shutdown) {
         answer_problem(service, req, res, make_problem(ProblemKind::unavailable, "the server is shutting down"));
       } else {

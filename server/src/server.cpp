@@ -8,15 +8,17 @@
 
 #include <httplib.h>
 
+#include "connection_server.hpp"
 #include "service.hpp"
 
 namespace pushmog::server {
 
 struct Server::Impl {
-  Impl(ServerConfig config, std::ostream& log) : service(std::move(config), log) {}
+  Impl(ServerConfig config, std::ostream& log)
+      : service(std::move(config), log), http(service.config.request_timeout) {}
 
   Service service;
-  httplib::Server http;
+  ConnectionServer http;
   std::atomic<bool> serving{false};
   std::atomic<bool> listener_closed{false};
 };
@@ -47,6 +49,7 @@ int Server::bind() {
   const int port = c.port == 0 ? impl_->http.bind_to_any_port(c.host)
                                : (impl_->http.bind_to_port(c.host, c.port) ? c.port : -1);
   if (port <= 0) throw BindError("cannot listen on " + c.host + ":" + std::to_string(c.port));
+  impl_->http.widen_backlog();
   return port;
 }
 

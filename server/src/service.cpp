@@ -72,6 +72,20 @@ Problem unrouted_problem(const httplib::Request& req, httplib::Response& res) {
                                                            " (allowed: " + std::string(route->allow) + ")");
 }
 
+// Refused before the body is read, which would cost the time the limit is there to save: the
+// connection is closed after the answer, since the body's rest would be the next request.
+void answer_overloaded(Service& service, const httplib::Request& req, httplib::Response& res) {
+  service.metrics.count_overloaded(request_path(req));
+  res.set_header("Retry-After", "1");
+  res.set_header("Connection", "close");
+  const unsigned limit = service.work.limit();
+  answer_problem(service, req, res,
+                 make_problem(ProblemKind::overloaded,
+                              std::to_string(limit) + (limit == 1 ? " planning or perception request is" :
+                                                                    " planning and perception requests are") +
+                                  " being worked on; retry, or ask another replica"));
+}
+
 void answer_problem(Service& service, const httplib::Request& req, httplib::Response& res, const Problem& problem) {
   const std::string request_id = answer_request_id(service, res);
   if (problem.kind == ProblemKind::internal) {

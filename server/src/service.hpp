@@ -54,6 +54,9 @@ Problem unrouted_problem(const httplib::Request& req, httplib::Response& res);
 // the log only.
 void answer_problem(Service& service, const httplib::Request& req, httplib::Response& res, const Problem& problem);
 
+// 429: every --max-inflight place is taken (Retry-After: 1, Connection: close).
+void answer_overloaded(Service& service, const httplib::Request& req, httplib::Response& res);
+
 // Every route and hook of the service on `http`.
 void add_routes(httplib::Server& http, Service& service);
 void add_hooks(httplib::Server& http, Service& service);

@@ -22,6 +22,7 @@ bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; 
 }  // namespace
 
 std::string read_token_file(const std::string& path) {
+  if (path.empty()) throw TokenError("the token file (--token-file or PUSHMOG_TOKEN_FILE) is set to an empty path");
   // stdio rather than a stream: a directory or an unreadable file fails with an errno to name.
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   const auto unreadable = [&path] {

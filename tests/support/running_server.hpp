@@ -16,13 +16,10 @@
 namespace pushmog::testing {
 
 inline server::ServerConfig test_config() {
-  using namespace std::chrono_literals;
   server::ServerConfig config;
   config.host = "127.0.0.1";
   config.port = 0;
   config.threads = 4;
-  // An idle keep-alive connection holds stop() this long.
-  config.keep_alive_timeout = 1s;
   return config;
 }
 

@@ -77,7 +77,8 @@ TEST(ForkPush, BalancedOffsetsOnRandomPolygonsTouchWithBothPads) {
     const Vec2 dir = unit_vector(std::uniform_real_distribution<double>(0, 2 * std::numbers::pi)(rng));
     const auto s = balanced_lateral_offset(p, dir, kGap, kThick, 0.002, 1e-9);
     // The imbalance right - left is monotone in the offset: check it on a fine scan, and that
-    // a balanced point exists exactly when the scan changes sign.
+    // no balanced point is missed where the scan sees it change sign. (One found is checked by
+    // its contacts: it may lie closer to where a pad slides off an edge than the scan's step.)
     double previous = -std::numeric_limits<double>::infinity();
     bool negative = false, positive = false, zero = false;
     for (int k = 0; k <= 400; ++k) {
@@ -87,6 +88,7 @@ TEST(ForkPush, BalancedOffsetsOnRandomPolygonsTouchWithBothPads) {
       const double h = c.right - c.left;
       EXPECT_GE(h, previous - 1e-12) << "trial " << trial;
       previous = h;
+      if (std::isinf(h)) continue;  // one pad misses: its side jumps to infinity, past any balance
       negative |= h < -1e-9;
       positive |= h > 1e-9;
       zero |= std::abs(h) <= 1e-9;
@@ -99,6 +101,7 @@ TEST(ForkPush, BalancedOffsetsOnRandomPolygonsTouchWithBothPads) {
     } else {
       ++none;
       EXPECT_FALSE(zero) << "trial " << trial;
+      EXPECT_FALSE(negative && positive) << "trial " << trial;
     }
   }
   std::cout << "balanced offsets: " << found << " found, " << none << " none\n";

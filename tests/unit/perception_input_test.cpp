@@ -201,5 +201,40 @@ TEST(Calibration, RefusalsSayWhatIsMissing) {
   EXPECT_TRUE(mentions(depth, "10x10")) << depth.what();
 }
 
+// A client's homography may send the workspace anywhere in the image, or far outside it. Found
+// by tests/fuzz: a workspace squeezed to two pixels' width reached OpenCV's resize with an empty
+// size (a 500 from the service), and one blown up overflowed the smallest object's pixel count.
+TEST(Calibration, AWorkspaceTheCalibrationSqueezesOrFlingsIsRefused) {
+  const ColourImage grey{320, 240, std::vector<std::uint8_t>(320 * 240 * 3, 128)};
+  const auto calibration = [](const planner::Matrix3& image_to_table) {
+    perception::Calibration c;
+    c.source = perception::Calibration::Source::homography;
+    c.image_to_table = image_to_table;
+    return c;
+  };
+  perception::PerceptionOptions options;  // the default workspace, 0.6 x 0.4 m
+
+  // 1 m a pixel across, 2 mm down: the workspace is 2 pixels wide at the image's left edge.
+  const PerceptionError squeezed =
+      refusal([&] { perception::perceive(grey, nullptr, calibration({1.0, 0, 0, 0, 0.002, 0, 0, 0, 1}), options); });
+  EXPECT_EQ(squeezed.part(), "calibration");
+  EXPECT_EQ(squeezed.reason(), Reason::unusable);
+  EXPECT_TRUE(mentions(squeezed, "too few to find objects in")) << squeezed.what();
+
+  // The workspace's far side a hair short of the camera's horizon, 6e11 pixels out.
+  const planner::Matrix3 toward_horizon{1, 0, 0, 0, 1, 0, -(1.0 - 1e-12) / 0.6, 0, 1};
+  const PerceptionError flung = refusal(
+      [&] { perception::perceive(grey, nullptr, calibration(planner::inverse(toward_horizon)), options); });
+  EXPECT_EQ(flung.part(), "calibration");
+  EXPECT_TRUE(mentions(flung, "does not project into the image")) << flung.what();
+
+  // 2 um a pixel: the workspace spans the whole image many times over, and min_area's square
+  // metre is 2.5e11 pixels. The smallest object can be no larger than the image.
+  options.min_area = 1.0;
+  const perception::Perception blown_up =
+      perception::perceive(grey, nullptr, calibration({2e-6, 0, 0, 0, 2e-6, 0, 0, 0, 1}), options);
+  EXPECT_TRUE(blown_up.objects.empty());
+}
+
 }  // namespace
 }  // namespace pushmog

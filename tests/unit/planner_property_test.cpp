@@ -16,6 +16,13 @@ using pushmog::testing::same_plan;
 
 namespace {
 
+// AddressSanitizer's shadow memory and its quarantine of freed blocks count in the resident set.
+#if defined(__has_feature)
+constexpr bool kAddressSanitizer = __has_feature(address_sanitizer);
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 struct Case {
   Scene scene;
   PlanOptions options;
@@ -169,6 +176,7 @@ TEST(PlannerProperties, TenThousandObjectsPlanInBoundedMemory) {
   }
   EXPECT_EQ(grasped, 10000);
   EXPECT_GT(p.metrics.expected_opt, 1.3);
+  if (kAddressSanitizer) GTEST_SKIP() << "the peak resident set under AddressSanitizer is not the planner's";
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "peak resident set in KiB";

@@ -40,6 +40,13 @@ httplib::Result post_scene(httplib::Client& client, const httplib::Headers& head
   return client.Post("/v1/plan", headers, kSceneText, "application/json");
 }
 
+// A plan request on `client` is answered 200.
+void expect_planned(httplib::Client& client) {
+  const httplib::Result plan = post_scene(client);
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->status, 200) << plan->body;
+}
+
 httplib::Headers bearer(const std::string& token) { return {{"Authorization", "Bearer " + token}}; }
 
 void expect_problem(const httplib::Result& result, int status, const std::string& type_suffix) {
@@ -70,6 +77,40 @@ class RawConnection {
   bool send(const std::string& bytes) {
     return connected_ && ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size());
   }
+  // Sends `bytes` one at a time, `interval` apart, until the server has something to say (or
+  // closes); whether all of them went.
+  bool trickle(const std::string& bytes, std::chrono::milliseconds interval) {
+    for (const char byte : bytes) {
+      if (!send(std::string(1, byte))) return false;
+      pollfd readable{fd_, POLLIN, 0};
+      if (::poll(&readable, 1, static_cast<int>(interval.count())) > 0) return false;
+    }
+    return true;
+  }
+  // One whole answer (headers, then a body of its Content-Length); nullopt when none comes
+  // within `bound`.
+  std::optional<std::string> read_answer(std::chrono::milliseconds bound) {
+    const auto give_up = std::chrono::steady_clock::now() + bound;
+    while (std::chrono::steady_clock::now() < give_up) {
+      const std::size_t end = pending_.find("\r\n\r\n");
+      if (end != std::string::npos) {
+        const std::size_t length_at = pending_.find("Content-Length: ");
+        const std::size_t length = length_at < end ? std::stoul(pending_.substr(length_at + 16)) : 0;
+        if (pending_.size() >= end + 4 + length) {
+          std::string answer = pending_.substr(0, end + 4 + length);
+          pending_.erase(0, answer.size());
+          return answer;
+        }
+      }
+      pollfd readable{fd_, POLLIN, 0};
+      if (::poll(&readable, 1, 100) <= 0) continue;
+      char buffer[4096];
+      const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+      if (n <= 0) return std::nullopt;
+      pending_.append(buffer, static_cast<std::size_t>(n));
+    }
+    return std::nullopt;
+  }
   // Everything the server writes until it closes the connection; nullopt when it is still open
   // after `bound`.
   std::optional<std::string> read_until_closed(std::chrono::milliseconds bound) {
@@ -89,7 +130,31 @@ class RawConnection {
  private:
   int fd_;
   bool connected_ = false;
+  std::string pending_;  // read past the last whole answer
 };
+
+// The one answer the server gave before it closed the connection, which must start with
+// `status` ("HTTP/1.1 401"); empty, and a failure, when the connection stayed open.
+std::string only_answer(RawConnection& connection, const std::string& status) {
+  const std::optional<std::string> answer = connection.read_until_closed(15s);
+  if (!answer) {
+    ADD_FAILURE() << "the connection is still open";
+    return "";
+  }
+  EXPECT_EQ(answer->rfind(status, 0), 0u) << *answer;
+  EXPECT_EQ(answer->find("HTTP/1.1 ", 1), std::string::npos) << "more than one answer: " << *answer;
+  return *answer;
+}
+
+std::string plan_request(const std::string& body) {
+  return "POST /v1/plan HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\nContent-Length: " +
+         std::to_string(body.size()) + "\r\n\r\n" + body;
+}
+
+// Headers of a plan request that waits to be invited (100 Continue) to send its body.
+const std::string kExpectContinuePlan =
+    "POST /v1/plan HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\nContent-Length: 100\r\n"
+    "Expect: 100-continue\r\n\r\n";
 
 // Headers of a plan request whose 100-byte body never comes.
 const std::string kStalledPlan =
@@ -168,6 +233,7 @@ TEST_F(TokenFile, MissingOrEmptyFileIsAnErrorNamingIt) {
     EXPECT_NE(std::string(error.what()).find(empty), std::string::npos) << error.what();
   }
   EXPECT_THROW(read_token_file(std::filesystem::temp_directory_path().string()), TokenError);  // a directory
+  EXPECT_THROW(read_token_file(""), TokenError);  // PUSHMOG_TOKEN_FILE set, but to nothing
 }
 
 TEST_F(TokenFile, TokenThatNoHeaderCanCarryIsRefusedWithoutEchoingIt) {
@@ -244,6 +310,17 @@ TEST(Authentication, RightTokenIsServed) {
   EXPECT_EQ(running.log().find(kToken), std::string::npos);
 }
 
+TEST(Authentication, ARequestWithoutTheTokenIsNotInvitedToSendItsBody) {
+  ServerConfig config = test_config();
+  config.token = kToken;
+  RunningServer running(config);
+  RawConnection asking(running.port());
+  ASSERT_TRUE(asking.send(kExpectContinuePlan));
+  const std::string answer = only_answer(asking, "HTTP/1.1 401");
+  EXPECT_NE(answer.find("WWW-Authenticate: Bearer"), std::string::npos) << answer;
+  EXPECT_NE(answer.find("https://pushmog.dev/problems/unauthorized"), std::string::npos) << answer;
+}
+
 TEST(Authentication, ProbesNeedNoToken) {
   RunningServer running(token_config());
   httplib::Client client = running.client();
@@ -305,15 +382,20 @@ TEST(Overload, RequestsBeyondMaxInflightAre429AtOnce) {
     const httplib::Result refused = post_scene(client);
     expect_problem(refused, 429, "overloaded");
     EXPECT_EQ(refused->get_header_value("Retry-After"), "1");
+    // A client that asks before sending its body is refused without being invited to send it.
+    RawConnection asking(running.port());
+    ASSERT_TRUE(asking.send(kExpectContinuePlan));
+    const std::string answer = only_answer(asking, "HTTP/1.1 429");
+    EXPECT_NE(answer.find("Retry-After: 1"), std::string::npos) << answer;
     // Routes other than planning and perception are not limited.
     const auto live = client.Get("/livez");
     ASSERT_TRUE(live);
     EXPECT_EQ(live->status, 200);
     const auto metrics = client.Get("/metrics");
     ASSERT_TRUE(metrics);
-    EXPECT_NE(metrics->body.find("pushmog_http_overloaded_total{route=\"/v1/plan\"} 1\n"), std::string::npos)
+    EXPECT_NE(metrics->body.find("pushmog_http_overloaded_total{route=\"/v1/plan\"} 2\n"), std::string::npos)
         << metrics->body;
-    EXPECT_NE(metrics->body.find(R"(route="/v1/plan",method="POST",status="429"} 1)"), std::string::npos);
+    EXPECT_NE(metrics->body.find(R"(route="/v1/plan",method="POST",status="429"} 2)"), std::string::npos);
   }
   // The holder closed its connection: its slot is free again.
   httplib::Client client = running.client();
@@ -328,6 +410,32 @@ TEST(Overload, RequestsBeyondMaxInflightAre429AtOnce) {
 }
 
 // ---------------------------------------------------------------------------------------
+// The listener and its connections
+
+// cpp-httplib's own socket options include SO_REUSEPORT, under which a second server binds the
+// same port without an error and takes half its connections.
+TEST(Listener, ASecondServerOnTheSamePortIsABindError) {
+  RunningServer first;
+  ServerConfig config = test_config();
+  config.port = first.port();
+  Server second(config);
+  EXPECT_THROW(second.bind(), BindError);
+  httplib::Client client = first.client();
+  expect_planned(client);
+}
+
+// cpp-httplib refuses an unknown method before it reads the headers; were the connection kept,
+// they would be read as the next request (and answered 400 in its place).
+TEST(Listener, ARequestRefusedPartWayEndsItsConnection) {
+  ServerConfig config = test_config();
+  config.keep_alive_timeout = 3600s;
+  RunningServer running(config);
+  RawConnection connection(running.port());
+  ASSERT_TRUE(connection.send("FOO /v1/plan HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n\r\n"));
+  const std::string answer = only_answer(connection, "HTTP/1.1 405");
+}
+
+// ---------------------------------------------------------------------------------------
 // Timeouts
 
 TEST(Timeouts, AStalledBodyEndsTheConnectionWhileOthersAreServed) {
@@ -337,9 +445,7 @@ TEST(Timeouts, AStalledBodyEndsTheConnectionWhileOthersAreServed) {
   RawConnection stalled(running.port());
   ASSERT_TRUE(stalled.send(kStalledPlan));
   httplib::Client client = running.client();
-  const auto plan = post_scene(client);
-  ASSERT_TRUE(plan);
-  EXPECT_EQ(plan->status, 200);
+  expect_planned(client);
   // Generous: the timeout is 1 s.
   const std::optional<std::string> answer = stalled.read_until_closed(15s);
   ASSERT_TRUE(answer) << "the stalled connection is still open";
@@ -348,9 +454,83 @@ TEST(Timeouts, AStalledBodyEndsTheConnectionWhileOthersAreServed) {
     EXPECT_EQ(answer->rfind("HTTP/1.1 400", 0), 0u) << *answer;
     EXPECT_NE(answer->find("https://pushmog.dev/problems/bad-request"), std::string::npos) << *answer;
   }
-  const auto after = post_scene(client);
-  ASSERT_TRUE(after);
-  EXPECT_EQ(after->status, 200);
+  expect_planned(client);
+}
+
+// Each byte comes within the read timeout, so only the limit on the whole request ends it.
+TEST(Timeouts, ABodyTrickledWithinEachWaitIsCutOffAt408WhileOthersAreServed) {
+  ServerConfig config = test_config();
+  config.read_timeout = 5s;
+  config.request_timeout = 1s;
+  RunningServer running(config);
+  RawConnection trickler(running.port());
+  const std::string request = plan_request(kSceneText);
+  const std::size_t headers = request.find("\r\n\r\n") + 4;
+  ASSERT_TRUE(trickler.send(request.substr(0, headers)));
+  httplib::Client client = running.client();
+  expect_planned(client);
+  EXPECT_FALSE(trickler.trickle(request.substr(headers), 100ms)) << "the whole body went in";
+  const std::string answer = only_answer(trickler, "HTTP/1.1 408");
+  EXPECT_NE(answer.find("Connection: close"), std::string::npos) << answer;
+  EXPECT_NE(answer.find("https://pushmog.dev/problems/request-timeout"), std::string::npos) << answer;
+  expect_planned(client);
+}
+
+// Headers too: a request line that is whole, then headers a byte at a time.
+TEST(Timeouts, HeadersTrickledWithinEachWaitAreCutOffAt408) {
+  ServerConfig config = test_config();
+  config.read_timeout = 5s;
+  config.request_timeout = 1s;
+  RunningServer running(config);
+  RawConnection trickler(running.port());
+  ASSERT_TRUE(trickler.send("GET /livez HTTP/1.1\r\n"));
+  EXPECT_FALSE(trickler.trickle(std::string(200, 'x'), 100ms)) << "every header byte went in";
+  const std::string answer = only_answer(trickler, "HTTP/1.1 408");
+}
+
+// The limit is a request's, not the connection's: requests on one keep-alive connection that
+// together take longer than it are each served.
+TEST(Timeouts, EachRequestOnAKeepAliveConnectionHasTheWholeLimit) {
+  ServerConfig config = test_config();
+  config.request_timeout = 1s;
+  config.keep_alive_timeout = 30s;
+  RunningServer running(config);
+  RawConnection connection(running.port());
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(connection.send(plan_request(kSceneText))) << "request " << k;
+    const std::optional<std::string> answer = connection.read_answer(15s);
+    ASSERT_TRUE(answer) << "request " << k;
+    EXPECT_EQ(answer->rfind("HTTP/1.1 200", 0), 0u) << *answer;
+    std::this_thread::sleep_for(600ms);
+  }
+}
+
+// A refusal before the body is read says Connection: close; the server ends the connection
+// itself rather than read the body as the next request (the hour's keep-alive would otherwise
+// keep it open past the bound).
+TEST(Timeouts, AnAnswerThatSaysConnectionCloseEndsTheConnection) {
+  ServerConfig config = test_config();
+  config.token = kToken;
+  config.keep_alive_timeout = 3600s;
+  RunningServer running(config);
+  RawConnection connection(running.port());
+  ASSERT_TRUE(connection.send(plan_request(kSceneText) + plan_request(kSceneText)));
+  const std::string answer = only_answer(connection, "HTTP/1.1 401");
+}
+
+// With an hour's keep-alive timeout, a stop() that waited for idle connections would outlast
+// the test's own timeout.
+TEST(Timeouts, StopEndsAnIdleKeepAliveConnectionAtOnce) {
+  ServerConfig config = test_config();
+  config.keep_alive_timeout = 3600s;
+  RunningServer running(config);
+  RawConnection idle(running.port());
+  ASSERT_TRUE(idle.send(plan_request(kSceneText)));
+  const std::optional<std::string> answer = idle.read_answer(15s);
+  ASSERT_TRUE(answer);
+  EXPECT_EQ(answer->rfind("HTTP/1.1 200", 0), 0u) << *answer;
+  running.stop();
+  EXPECT_TRUE(idle.read_until_closed(15s)) << "the idle connection is still open after stop()";
 }
 
 }  // namespace

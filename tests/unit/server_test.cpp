@@ -392,9 +392,10 @@ std::string raw_exchange(int port, const std::vector<std::string>& requests) {
   return answer;
 }
 
-TEST(Errors, AnOversizedBodyIsReadToItsEndSoTheConnectionGoesOn) {
-  // Under cpp-httplib's own limit (the image limit) but over the JSON one: left unread, the rest
-  // of the body would be read as the connection's next request.
+TEST(Errors, AnOversizedBodyIsRefusedAndItsConnectionEndsBeforeItsRestIsReadAsARequest) {
+  // Under cpp-httplib's own limit (the image limit) but over the JSON one: the 413 says
+  // Connection: close and the server closes it, so the rest of the body is never read as the
+  // connection's next request, and the request after it is not answered on it.
   ServerConfig config = test_config();
   config.max_body_bytes = 1000;
   RunningServer running(config);
@@ -411,10 +412,9 @@ TEST(Errors, AnOversizedBodyIsReadToItsEndSoTheConnectionGoesOn) {
   for (const std::string& request : {head + "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body,
                                      head + "Transfer-Encoding: chunked\r\n\r\n" + chunked}) {
     const std::string answers = raw_exchange(running.port(), {request, "GET /readyz HTTP/1.1\r\nHost: t\r\n\r\n"});
-    const std::size_t refused = answers.find("HTTP/1.1 413");
-    ASSERT_NE(refused, std::string::npos) << answers;
-    EXPECT_NE(answers.find("HTTP/1.1 200", refused), std::string::npos) << answers;
-    EXPECT_EQ(answers.find("HTTP/1.1 400"), std::string::npos) << answers;
+    EXPECT_EQ(answers.rfind("HTTP/1.1 413", 0), 0u) << answers;
+    EXPECT_NE(answers.find("Connection: close"), std::string::npos) << answers;
+    EXPECT_EQ(answers.find("HTTP/1.1", 1), std::string::npos) << answers;
   }
 }
 

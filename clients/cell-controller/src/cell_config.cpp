@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 
@@ -153,7 +152,6 @@ class Section {
   std::set<std::string> known_;
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kHour = 3600.0;
 
 void read_planner(Section s, PlannerConfig& c) {

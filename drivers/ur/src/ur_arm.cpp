@@ -16,6 +16,8 @@ using Clock = std::chrono::steady_clock;
 // docs/ur-control-program.md: the registers and codes the program answers on.
 constexpr int kOutState = 24, kOutTaken = 25, kOutFinished = 26;
 constexpr int kInCommand = 24, kInCounter = 25, kInKeepalive = 26, kInTarget = 24, kInSpeed = 30, kInAcceleration = 31;
+// The input names list the six target registers, the speed and the acceleration as one run.
+static_assert(kInSpeed == kInTarget + 6 && kInAcceleration == kInSpeed + 1);
 constexpr std::int32_t kMoveJ = 1, kMoveL = 2, kStopL = 3;
 constexpr std::int32_t kStateReady = 1, kStateRefused = 4;
 

@@ -1,5 +1,6 @@
 // What pushmog-server is started with: the listener, the worker pool, the input limits (bodies,
-// requests, images), the bearer token, the connection timeouts and the log level. main() fills it from flags and PUSHMOG_* environment variables.
+// requests, images), the bearer token, the connection timeouts and the log level. main() fills
+// it from flags and PUSHMOG_* environment variables.
 #pragma once
 
 #include <chrono>
@@ -36,8 +37,11 @@ struct ServerConfig {
   // that a client that stalls cannot hold a worker. They bound each wait, not a whole request.
   std::chrono::seconds read_timeout{5};
   std::chrono::seconds write_timeout{5};
-  // How long an idle keep-alive connection is kept. stop() waits for idle connections up to
-  // this long, so tests lower it.
+  // A whole request's time to arrive (request line, headers, body), and as long again for its
+  // answer to be taken: what stops a client that trickles a byte per wait. A body cut short by
+  // it is answered 408.
+  std::chrono::seconds request_timeout{60};
+  // How long an idle keep-alive connection is kept (stop() ends idle ones at once).
   std::chrono::seconds keep_alive_timeout{5};
   // Requests on one connection before the server closes it.
   std::size_t keep_alive_max_count = 5;

@@ -2,6 +2,7 @@
 // bad fields by JSON pointer.
 #pragma once
 
+#include <chrono>
 #include <exception>
 #include <string>
 #include <string_view>
@@ -19,6 +20,7 @@ enum class ProblemKind {
   invalid_image,           // 400: an image or depth part that will not be decoded
   bad_request,             // 400: the request line or headers could not be read
   unauthorized,            // 401: no bearer token, or not the service's
+  request_timeout,         // 408: the request took longer than --request-timeout to arrive
   not_found,               // 404
   method_not_allowed,      // 405
   payload_too_large,       // 413
@@ -56,6 +58,9 @@ class DeadlineExceeded : public std::runtime_error {
 Problem make_problem(ProblemKind kind, std::string detail, std::vector<api::FieldError> errors = {});
 // The same for a status the HTTP layer chose: its RFC 9457 "about:blank" problem.
 Problem status_problem(int status, std::string detail);
+
+// 408: the request did not arrive within `limit` (--request-timeout).
+Problem request_timeout_problem(std::chrono::seconds limit);
 
 // Maps what a request's handling threw to its problem: the api's request errors to 400 and
 // 422; perception's, named by the part (/image, /depth or /calibration), to 400 for bytes that

@@ -14,6 +14,9 @@ template <class... Ts>
 struct Overloaded : Ts... {
   using Ts::operator()...;
 };
+// Clang 14 does not deduce an aggregate's template arguments by itself (C++20's P1816).
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
 
 bool all_finite(const Vector6d& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });

@@ -1,0 +1,29 @@
+# syntax=docker/dockerfile:1
+# The cell controller. From the repository root:
+#   docker build -f docker/cell.Dockerfile -t pushmog-cell .
+#   docker run --rm -v $PWD/cell.json:/etc/pushmog/cell.json:ro pushmog-cell
+# The configuration (clients/cell-controller/README.md) is mounted, not built in: it names the cell.
+
+# The build stage is the same in server, sim and cell.Dockerfile (tests/deploy checks that it is, and
+# that it runs what README.md's "Set up and run" runs), so BuildKit builds it once for all three.
+FROM debian:12 AS build
+WORKDIR /src
+# The package lists alone first, so that the installed toolchain stays cached until they change.
+COPY scripts/install-deps.sh scripts/debian-packages.txt scripts/
+RUN scripts/install-deps.sh
+COPY . .
+# build.sh's parallel jobs; each compiler needs up to 2 GB (the CGAL translation unit).
+ARG PUSHMOG_JOBS=2
+RUN scripts/build.sh
+
+FROM debian:12-slim
+RUN --mount=type=bind,source=scripts,target=/run/pushmog-scripts \
+    /run/pushmog-scripts/install-deps.sh /run/pushmog-scripts/debian-runtime-packages.txt \
+       /run/pushmog-scripts/debian-runtime-packages-cell.txt \
+    && rm -rf /var/lib/apt/lists/* \
+    && useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
+       --shell /usr/sbin/nologin pushmog
+COPY --from=build /src/build/clients/cell-controller/pushmog-cell /usr/local/bin/pushmog-cell
+USER 10001:10001
+ENTRYPOINT ["/usr/local/bin/pushmog-cell"]
+CMD ["--config", "/etc/pushmog/cell.json"]

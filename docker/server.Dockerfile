@@ -1,0 +1,33 @@
+# syntax=docker/dockerfile:1
+# The planning service. From the repository root:
+#   docker build -f docker/server.Dockerfile -t pushmog-server .
+#   docker run --rm -p 8080:8080 pushmog-server
+
+# The build stage is the same in server, sim and cell.Dockerfile (tests/deploy checks that it is, and
+# that it runs what README.md's "Set up and run" runs), so BuildKit builds it once for all three.
+FROM debian:12 AS build
+WORKDIR /src
+# The package lists alone first, so that the installed toolchain stays cached until they change.
+COPY scripts/install-deps.sh scripts/debian-packages.txt scripts/
+RUN scripts/install-deps.sh
+COPY . .
+# build.sh's parallel jobs; each compiler needs up to 2 GB (the CGAL translation unit).
+ARG PUSHMOG_JOBS=2
+RUN scripts/build.sh
+
+FROM debian:12-slim
+RUN --mount=type=bind,source=scripts,target=/run/pushmog-scripts \
+    /run/pushmog-scripts/install-deps.sh /run/pushmog-scripts/debian-runtime-packages.txt \
+    && rm -rf /var/lib/apt/lists/* \
+    && useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
+       --shell /usr/sbin/nologin pushmog
+COPY --from=build /src/build/server/pushmog-server /usr/local/bin/pushmog-server
+# Numeric, so that Kubernetes' runAsNonRoot can verify it.
+USER 10001:10001
+# Every interface of the container, on the port the Service and the load balancer expect. Every other
+# setting keeps the server's default unless a PUSHMOG_* variable or a flag (after the image name) says
+# otherwise; see pushmog-server --help.
+ENV PUSHMOG_HOST=0.0.0.0 \
+    PUSHMOG_PORT=8080
+EXPOSE 8080
+ENTRYPOINT ["/usr/local/bin/pushmog-server"]
