@@ -15,12 +15,13 @@ fuzz_seconds=${PUSHMOG_FUZZ_SECONDS:-60}
 # A report ends the process at once with a status no test expects from a program (tests check
 # for 0, 1 and 2), so that a server or tool a test started fails the test too. The build needs
 # them as well: gtest_discover_tests runs every test binary.
-export ASAN_OPTIONS="halt_on_error=1:exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1"
+asan_options="halt_on_error=1:exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1"
+export ASAN_OPTIONS="$asan_options:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:exitcode=86:print_stacktrace=1"
 
 started=$SECONDS
-# -O1 and line tables only: as fast to run as -O2 under the sanitizers, stack traces with lines,
-# and objects a fraction of full debug information's size to link.
+# -O1 and line tables only: the sanitizers' usual trade (exact stack traces, near -O2's speed), and
+# objects a fraction of full debug information's size to link.
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DPUSHMOG_SANITIZE=ON -DPUSHMOG_BUILD_FUZZERS=ON -DPUSHMOG_BUILD_BENCHMARKS=OFF > /dev/null
@@ -36,12 +37,15 @@ rm -rf "$fuzz"
 mkdir -p "$fuzz/corpus"
 cp "$root"/tests/fuzz/corpus/* "$fuzz/corpus/"
 status=0
-"$build/tests/fuzz/request_fuzz" -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
-  -dict="$root/tests/fuzz/request.dict" -artifact_prefix="$fuzz/" -print_final_stats=1 \
+# Without fake stacks, which would cost the fuzzer nine tenths of its speed.
+ASAN_OPTIONS=$asan_options "$build/tests/fuzz/request_fuzz" -max_total_time="$fuzz_seconds" -timeout=10 \
+  -rss_limit_mb=2048 -dict="$root/tests/fuzz/request.dict" -artifact_prefix="$fuzz/" -print_final_stats=1 \
   "$fuzz/corpus" > "$fuzz/fuzz.log" 2>&1 || status=$?
 if ((status != 0)); then
   tail -n 60 "$fuzz/fuzz.log"
-  echo "sanitize: the fuzzer failed (status $status); reproducer: $(ls "$fuzz"/crash-* "$fuzz"/timeout-* "$fuzz"/oom-* "$fuzz"/leak-* 2>/dev/null | tr '\n' ' ')"
+  findings=$(find "$fuzz" -maxdepth 1 \( -name 'crash-*' -o -name 'timeout-*' -o -name 'oom-*' -o -name 'leak-*' \) |
+    tr '\n' ' ')
+  echo "sanitize: the fuzzer failed (status $status); reproducer: ${findings:-none written}"
   exit 1
 fi
 executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$fuzz/fuzz.log")

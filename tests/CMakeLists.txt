@@ -1,12 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-if(PUSHMOG_SANITIZE)
-  # Under the sanitizers the suites' own code compiles in half the time unoptimised, and what
-  # they run that costs is in the libraries, which keep the build type's optimisation.
-  add_compile_options(-O0)
-endif()
-
 # The independent plan checker the property tests share (exact CGAL geometry).
 add_library(pushmog_test_support STATIC support/plan_invariants.cpp)
 target_include_directories(pushmog_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

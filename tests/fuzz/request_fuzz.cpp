@@ -1,10 +1,10 @@
-// libFuzzer over the service's request path, in-process: the first byte picks a route, the rest
-// is its JSON body (for the image routes, the JSON part of a request whose image is a small
-// rendered table; see README.md for which byte is which route), answered by the functions the HTTP handlers call (planning_routes.hpp,
-// perception_routes.hpp) under the server's default limits, and a refusal turned into its
-// problem body as the handlers turn it. What no input may cause aborts: a 500, a 503 other than
-// the deadline the request set itself, a body that is not JSON, a problem that contradicts its
-// status. Sanitizer findings abort by themselves.
+// libFuzzer over the service's request path, in-process: the first byte picks a route (README.md
+// has which), the rest is its JSON body (for the image routes, the JSON part of a request whose
+// image is a small rendered table), answered by the functions the HTTP handlers call
+// (planning_routes.hpp, perception_routes.hpp) under the server's default limits, and a refusal
+// turned into its problem body as the handlers turn it. What no input may cause aborts: a 500, a
+// 503 other than the deadline the request set itself, a body that is not JSON, a problem that
+// contradicts its status. Sanitizer findings abort by themselves.
 #include <array>
 #include <chrono>
 #include <cstddef>
@@ -116,8 +116,8 @@ nlohmann::json parse_answer(std::string_view path, const std::string& body) {
 // A refusal is the client's (4xx), or the deadline it set passing (503); the problem body
 // says so in RFC 9457's members, and a 422 names what is wrong.
 void check_problem(std::string_view path, const server::Problem& problem) {
-  const bool clients = problem.status >= 400 && problem.status < 500;
-  if (!clients && problem.kind != server::ProblemKind::deadline_exceeded) {
+  const bool client_error = problem.status >= 400 && problem.status < 500;
+  if (!client_error && problem.kind != server::ProblemKind::deadline_exceeded) {
     fail(path, "answered " + std::to_string(problem.status), problem.log_detail + " / " + problem.detail);
   }
   const std::string text = server::problem_body(problem, path, "fuzz");

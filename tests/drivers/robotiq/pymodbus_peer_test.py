@@ -133,16 +133,17 @@ def session(name, peer, helper):
     peer.write_single(0x0000)
     check(peer.read(1) == [0x0000], f"{name}: FC06 reset gives 0x0000")
 
+    # The status is sampled at 200 Hz, later still on a loaded machine: each change is waited for.
     peer.write([0x0800, 0x00FF, 0xFFFF])
-    words = peer.read(3)
+    words = peer.read_until(lambda w: w[1] >> 8 == 0x07)
     check(words[1] >> 8 == 0x07, f"{name}: rGTO without rACT is fault 0x07, got {hexwords(words)}")
 
     helper.command("fault 0x0E")
-    words = peer.read(3)
+    words = peer.read_until(lambda w: (w[1] >> 8) & 0x0F == 0x0E)
     check((words[1] >> 8) & 0x0F == 0x0E, f"{name}: injected over-current shows gFLT 0x0E, got {hexwords(words)}")
     helper.command("clear")
     peer.write([0x0000, 0x0000, 0x0000])
-    check(peer.read(3)[1] >> 8 == 0x00, f"{name}: a reset clears the latched fault")
+    check(peer.read_until(lambda w: w[1] >> 8 == 0x00)[1] >> 8 == 0x00, f"{name}: a reset clears the latched fault")
 
     peer._pace()
     reply = peer.client.read_coils(0, 8, slave=SLAVE)
