@@ -74,9 +74,10 @@ echo "$good of $total concurrent answers identical to the single-client ones (${
 
 check_eq "readyz after the load" 200 "$(request GET /readyz)"
 
-# SIGTERM while a request is in flight (8,000 objects, about 0.3 s of planning): the request
-# finishes with its plan, then the server exits 0.
-"$pushmog" scene generate --objects 8000 --seed 4 | jq -c . > "$WORK/big.json"
+# SIGTERM while a request is in flight (3,000 objects: a few tenths of a second of planning, a
+# few seconds under the sanitizers, within stop_server's 15 s): the request finishes with its
+# plan, then the server exits 0.
+"$pushmog" scene generate --objects 3000 --seed 4 | jq -c . > "$WORK/big.json"
 curl -sS -H 'Expect:' -H 'Content-Type: application/json' --data-binary "@$WORK/big.json" \
   -o "$WORK/big-answer.json" -w '%{http_code}' --max-time 60 "$BASE_URL/v1/plan" > "$WORK/big-status" 2>&1 &
 big_client=$!
@@ -90,6 +91,6 @@ check "the big request is in flight" test "${in_flight:-0}" -ge 2
 stop_server
 wait "$big_client"
 check_eq "in-flight request answered after SIGTERM" 200 "$(cat "$WORK/big-status")"
-check "in-flight request got its whole plan" jq -e '[.clusters[].objects[]] | length == 8000' "$WORK/big-answer.json"
+check "in-flight request got its whole plan" jq -e '[.clusters[].objects[]] | length == 3000' "$WORK/big-answer.json"
 check_eq "SIGTERM: exit status 0" 0 "$STOP_STATUS"
 finish
