@@ -1,5 +1,6 @@
-// The hooks cpp-httplib runs around every request: pre-routing (request id, arrival time, the
-// bearer token, the bodies it would not read), the error hook (a problem body for whatever the HTTP layer refused
+// The hooks cpp-httplib runs around every request: Expect: 100-continue (a 401 or 429 before
+// the body is invited), pre-routing (request id, arrival time, the bearer token, the bodies it
+// would not read), the error hook (a problem body for whatever the HTTP layer refused
 // by itself: unknown paths and methods, unreadable requests) and the logger (access log and
 // metrics).
 // The error hook and the logger run outside cpp-httplib's exception guard, where an escaping
