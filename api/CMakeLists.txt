@@ -6,7 +6,9 @@ add_library(pushmog_api STATIC
   src/scene_request.cpp
   src/scene_json.cpp
   src/plan_json.cpp
+  src/object_ids.cpp
   src/grasps_request.cpp
+  src/render_request.cpp
   src/perception_request.cpp
   src/perceived_scene.cpp
   src/perception_json.cpp
@@ -30,6 +32,7 @@ add_custom_command(
   COMMAND ${PUSHMOG_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/openapi_to_cpp.py
           ${CMAKE_CURRENT_SOURCE_DIR}/openapi.yaml ${pushmog_openapi_cpp} --version ${PROJECT_VERSION}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openapi.yaml ${CMAKE_CURRENT_SOURCE_DIR}/tools/openapi_to_cpp.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/cpp_source.py
   COMMENT "Embedding api/openapi.yaml as JSON"
   VERBATIM)
 add_library(pushmog_openapi STATIC ${pushmog_openapi_cpp})

@@ -46,6 +46,8 @@ tags:
     description: Plans for a scene; every planning route takes the same scene request.
   - name: perception
     description: The scene seen by an overhead camera, from its image.
+  - name: pictures
+    description: Plans drawn over their scenes, and the page that shows them.
   - name: operation
     description: Health, metrics, version and this document.
 paths:
@@ -121,6 +123,131 @@ paths:
           $ref: '#/components/responses/Overloaded'
         '408':
           $ref: '#/components/responses/RequestTimeout'
+        default:
+          $ref: '#/components/responses/OtherError'
+  /v1/render:
+    post:
+      tags: [pictures]
+      operationId: render
+      summary: A plan drawn over its scene (SVG or PNG)
+      description: |
+        After the paper's Fig. 4: objects to scale, filled with their cluster's colour; clusters
+        numbered in execution order; each fork push an arrow from where the jaws start, with the
+        pads there and the object's predicted outline after it (dashed); each grasp the jaws'
+        rectangle with the number of objects it expects; the workspace, the bin, a scale bar and
+        a legend. The body is a scene request (planned first, as POST /v1/plan plans it, under
+        its `deadline_ms`), a scene request with the plan to draw as `plan` (drawn as given), or
+        a POST /v1/plan answer of an image (drawn over its `perceived_scene`). The SVG's groups
+        carry classes and data attributes a program can read: the root `svg.pushmog-plan` has
+        `data-policy`, `data-objects`, `data-clusters`, `data-pushes`, `data-grasps`,
+        `data-steps`; then `g.object[data-object][data-cluster]`, `g.cluster[data-cluster]`,
+        `g.step.push[data-step][data-cluster][data-object]` and
+        `g.step.grasp[data-step][data-cluster][data-expected][data-feasible]` (clusters and
+        steps 0-based, in plan order), each with a `title`.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+        - $ref: '#/components/parameters/ContentEncoding'
+        - name: format
+          in: query
+          required: false
+          description: |
+            `svg` or `png`. Without it, an `Accept` header that ranks `image/png` above
+            `image/svg+xml` gives PNG; anything else gives SVG.
+          schema:
+            type: string
+            enum: [svg, png]
+        - name: pixels_per_metre
+          in: query
+          required: false
+          description: |
+            SVG user units, or PNG pixels, per table metre (the legend's text keeps its size). A
+            PNG is at most 8192 pixels a side and 32 million in all; a larger one is a 400.
+          schema:
+            type: number
+            minimum: 100
+            maximum: 5000
+            default: 1000
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/RenderRequest'
+            examples:
+              example-scene:
+                $ref: '#/components/examples/SceneSmall'
+      responses:
+        '200':
+          description: The drawing.
+          headers:
+            X-Request-ID:
+              $ref: '#/components/headers/RequestId'
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+            image/png:
+              schema:
+                type: string
+                contentMediaType: image/png
+        '400':
+          description: |
+            Malformed JSON or a body that is not an object (`type` .../malformed-json), or a bad
+            query parameter (`type` .../bad-request, naming it).
+          headers:
+            X-Request-ID:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/InvalidRequest'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/Overloaded'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
+        default:
+          $ref: '#/components/responses/OtherError'
+  /:
+    get:
+      tags: [pictures]
+      operationId: page
+      summary: A page to plan a scene or an image and step through its drawing
+      description: |
+        Plain HTML and JavaScript built into the server: paste or upload a scene, or upload an
+        image, choose a policy, see the plan drawn (by POST /v1/render), step through it and
+        download the plan. Served without the bearer token, which the page asks for and sends
+        on its own calls; under a Content-Security-Policy that lets only its own script and
+        style run.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The page.
+          headers:
+            X-Request-ID:
+              $ref: '#/components/headers/RequestId'
+          content:
+            text/html:
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '500':
+          $ref: '#/components/responses/Internal'
         default:
           $ref: '#/components/responses/OtherError'
   /v1/perceive:
@@ -1009,19 +1136,28 @@ components:
           type: integer
           minimum: 1
           maximum: 64
-          description: Grasp candidates along x of the targets' bounding box.
+          description: >-
+            Grasp candidates along x of the targets' bounding box.
+            The grasp search's size, grid_x * grid_y * angles * (1 + robustness_samples) with the grid
+            counted as at least 9 x 9 and angles as at least 36, is at most 1048576 (else a 422 at `/options`).
           default: 7
         grid_y:
           type: integer
           minimum: 1
           maximum: 64
-          description: Grasp candidates along y of the targets' bounding box.
+          description: >-
+            Grasp candidates along y of the targets' bounding box.
+            The grasp search's size, grid_x * grid_y * angles * (1 + robustness_samples) with the grid
+            counted as at least 9 x 9 and angles as at least 36, is at most 1048576 (else a 422 at `/options`).
           default: 10
         angles:
           type: integer
           minimum: 1
           maximum: 180
-          description: Jaw axes tried, evenly spaced in [0, pi).
+          description: >-
+            Jaw axes tried, evenly spaced in [0, pi).
+            The grasp search's size, grid_x * grid_y * angles * (1 + robustness_samples) with the grid
+            counted as at least 9 x 9 and angles as at least 36, is at most 1048576 (else a 422 at `/options`).
           default: 7
         pad_clearance:
           type: number
@@ -1045,7 +1181,10 @@ components:
           type: integer
           minimum: 0
           maximum: 256
-          description: Perturbed poses sampled to score a grasp's robustness (0 skips the score).
+          description: >-
+            Perturbed poses sampled to score a grasp's robustness (0 skips the score).
+            The grasp search's size, grid_x * grid_y * angles * (1 + robustness_samples) with the grid
+            counted as at least 9 x 9 and angles as at least 36, is at most 1048576 (else a 422 at `/options`).
           default: 8
         squeeze_tolerance:
           type: number
@@ -1117,6 +1256,49 @@ components:
         rejected:
           type: array
           description: Ignored (the objects a /v1/perceive answer left out).
+    RenderRequest:
+      description: |
+        A scene request (planned first), a scene request with the plan to draw as `plan`, or a
+        POST /v1/plan answer of an image (with `perceived_scene`). A plan is read as drawn: its
+        steps must be well-formed and name the scene's objects and the plan's clusters (at most
+        four steps per object the service takes); `metrics` is not read.
+      anyOf:
+        - $ref: '#/components/schemas/SceneRequest'
+        - $ref: '#/components/schemas/SceneWithPlan'
+        - allOf:
+            - $ref: '#/components/schemas/Plan'
+            - required: [perceived_scene]
+    SceneWithPlan:
+      type: object
+      description: A scene request and the plan to draw over it. Unknown fields are refused (422).
+      additionalProperties: false
+      required: [objects, plan]
+      properties:
+        objects:
+          $ref: '#/components/schemas/ObjectList'
+        gripper:
+          $ref: '#/components/schemas/Gripper'
+        workspace:
+          $ref: '#/components/schemas/Workspace'
+        bin:
+          $ref: '#/components/schemas/Bin'
+        policy:
+          $ref: '#/components/schemas/Policy'
+        options:
+          $ref: '#/components/schemas/Options'
+        deadline_ms:
+          $ref: '#/components/schemas/DeadlineMs'
+        calibration:
+          type: object
+        image:
+          type: object
+        perception_ms:
+          type: number
+          minimum: 0
+        rejected:
+          type: array
+        plan:
+          $ref: '#/components/schemas/Plan'
     GraspsRequest:
       type: object
       description: |

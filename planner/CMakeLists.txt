@@ -45,3 +45,14 @@ target_include_directories(pushmog_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_include_directories(pushmog_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(pushmog_perception PUBLIC pushmog_planner PRIVATE opencv_core opencv_imgproc opencv_imgcodecs
                                                                            opencv_calib3d opencv_aruco)
+
+# Drawings of plans (SVG, and PNG through OpenCV): what the render route, the CLI and the
+# bench's frames show. Pure functions of the plan and its scene.
+add_library(pushmog_drawing STATIC
+  drawing/plan_drawing.cpp
+  drawing/svg_writer.cpp
+  drawing/png_writer.cpp
+)
+target_include_directories(pushmog_drawing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pushmog_drawing SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(pushmog_drawing PUBLIC pushmog_planner PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)

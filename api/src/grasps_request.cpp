@@ -1,6 +1,5 @@
-// `clusters` names objects by id, so it is read against the ids of the request's objects as
-// sent: its problems are found even when some object is invalid, and come in the same answer
-// as the scene's.
+// `clusters` names objects by id, read against the ids of the request's objects as sent
+// (object_ids.hpp).
 #include "pushmog/api/grasps_request.hpp"
 
 #include <cstddef>
@@ -8,6 +7,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "object_ids.hpp"
 #include "problems.hpp"
 #include "pushmog/api/json_text.hpp"
 #include "scene_reader.hpp"
@@ -22,16 +22,7 @@ using detail::Problems;
 class ClustersReader {
  public:
   ClustersReader(const Json& request, const Limits& limits, Problems& problems)
-      : limits_(limits), problems_(problems) {
-    const auto objects = request.find("objects");
-    ids_known_ = objects != request.end() && objects->is_array() && objects->size() <= limits.max_objects;
-    if (!ids_known_) return;
-    for (std::size_t i = 0; i < objects->size(); ++i) {
-      const Json& object = (*objects)[i];
-      const auto id = object.is_object() ? object.find("id") : object.end();
-      if (id != object.end() && id->is_string()) index_of_.emplace(id->get<std::string>(), static_cast<int>(i));
-    }
-  }
+      : ids_(request, limits), problems_(problems) {}
 
   std::vector<std::vector<int>> read(const Json& request) {
     const auto clusters = request.find("clusters");
@@ -65,7 +56,7 @@ class ClustersReader {
     members.reserve(cluster.size());
     for (std::size_t j = 0; j < cluster.size(); ++j) {
       const std::string member_pointer = child(pointer, j);
-      if (const auto index = object_index(cluster[j], member_pointer)) {
+      if (const auto index = ids_.index(cluster[j], member_pointer, problems_)) {
         const auto [first, inserted] = first_at_.emplace(*index, member_pointer);
         if (inserted) {
           members.push_back(*index);
@@ -78,33 +69,8 @@ class ClustersReader {
     return members;
   }
 
-  std::optional<int> object_index(const Json& id, const std::string& pointer) {
-    if (!id.is_string()) {
-      problems_.add(pointer, "must be an object id (a string)");
-      return std::nullopt;
-    }
-    const auto& text = id.get_ref<const std::string&>();
-    // Long text is not echoed: a problem body stays small whatever the request holds.
-    if (text.size() > limits_.max_id_length) {
-      problems_.add(pointer, "longer than " + std::to_string(limits_.max_id_length) + " bytes");
-      return std::nullopt;
-    }
-    if (!ids_known_) return std::nullopt;
-    const auto found = index_of_.find(text);
-    if (found == index_of_.end()) {
-      problems_.add(pointer, "unknown object id \"" + text + "\"");
-      return std::nullopt;
-    }
-    return found->second;
-  }
-
-  const Limits& limits_;
+  const detail::ObjectIds ids_;
   Problems& problems_;
-  // False when `objects` is unusable: its problem is reported already, and ids cannot be told
-  // from unknown ones.
-  bool ids_known_ = false;
-  // The first object with each id; a repeated id is the scene reader's problem.
-  std::unordered_map<std::string, int> index_of_;
   std::unordered_map<int, std::string> first_at_;
 };
 

@@ -1,7 +1,8 @@
 // The numeric fields of `options`, with their accepted ranges: one table read by the parser
 // and by the writer, so that the two cannot disagree on a name. The ranges lie within
 // PlanOptions::validate's; the tighter upper bounds keep one request's work bounded (each grid,
-// angle and sample count multiplies the grasp search).
+// angle and sample count multiplies the grasp search, so their product has its own limit,
+// Limits::max_grasp_search_work).
 #pragma once
 
 #include <array>

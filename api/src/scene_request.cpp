@@ -23,6 +23,7 @@
 #include "pushmog/api/errors.hpp"
 #include "pushmog/api/json_text.hpp"
 #include "pushmog/planner/geometry.hpp"
+#include "pushmog/planner/policy.hpp"
 #include "scene_reader.hpp"
 
 namespace pushmog::api {
@@ -85,6 +86,7 @@ class RequestReader : detail::FieldReader {
     // The planner's own rules run only on parameters that passed the api's, so that one
     // mistake is not reported twice.
     if (problems().count() == problems_before_parameters) check_with_planner(result.options);
+    if (problems().count() == problems_before_parameters) check_grasp_search_work(result.options);
     if (const Json* value = member(request, "deadline_ms")) result.deadline = read_deadline(*value);
 
     if (!objects_sent) {
@@ -450,6 +452,18 @@ class RequestReader : detail::FieldReader {
     } catch (const std::invalid_argument& invalid) {
       add_planner_message(invalid.what());
     }
+  }
+
+  // Each option is bounded alone, but together they multiply: a few bytes of options could buy
+  // minutes of CPU. The fallback's floors count, since that search runs with them.
+  void check_grasp_search_work(const planner::PlanOptions& options) {
+    const std::int64_t work = planner::widest_grasp_search_work(options);
+    if (work <= limits().max_grasp_search_work) return;
+    problems().add("/options", "grasp search too large: grid_x * grid_y * angles * (1 + robustness_samples) = " +
+                                   std::to_string(work) + " (limit " +
+                                   std::to_string(limits().max_grasp_search_work) +
+                                   "; grid_x and grid_y count as at least 9 and angles as at least 36, as in the "
+                                   "single-object fallback search)");
   }
 
   // The planner names a field as "options.cut_height: rule" or "gripper.pad_width: rule";

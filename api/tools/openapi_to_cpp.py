@@ -12,10 +12,12 @@ or when its info.version differs from --version (the project's version).
 import argparse
 import json
 import math
-import os
 import sys
 
 import yaml
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from cpp_source import char_array, write_source  # noqa: E402
 
 
 class JsonSafeLoader(yaml.SafeLoader):
@@ -67,26 +69,16 @@ def main():
 
     text = json.dumps(document, ensure_ascii=True, separators=(",", ":"), allow_nan=False)
     data = text.encode("ascii")
-    rows = []
-    for start in range(0, len(data), 24):
-        rows.append("    " + ",".join(str(b) for b in data[start:start + 24]) + ",")
     source = (
         "// Generated from api/openapi.yaml by api/tools/openapi_to_cpp.py: do not edit.\n"
         "#include \"pushmog/api/openapi.hpp\"\n\n"
         "namespace pushmog::api {\n"
-        "namespace {\n\n"
-        f"// {len(data)} bytes of JSON and a terminating NUL.\n"
-        "constexpr char kOpenApiJson[] = {\n" + "\n".join(rows) + "\n    0};\n\n"
+        "namespace {\n\n" + char_array("kOpenApiJson", data, "JSON") + "\n"
         "}  // namespace\n\n"
         "std::string_view openapi_json() { return {kOpenApiJson, sizeof kOpenApiJson - 1}; }\n\n"
         "}  // namespace pushmog::api\n"
     )
-    os.makedirs(os.path.dirname(os.path.abspath(args.cpp_file)), exist_ok=True)
-    temporary = args.cpp_file + ".tmp"
-    with open(temporary, "w", encoding="ascii") as f:
-        f.write(source)
-    os.replace(temporary, args.cpp_file)
-
+    write_source(args.cpp_file, source)
 
 if __name__ == "__main__":
     main()

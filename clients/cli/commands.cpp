@@ -7,9 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "pushmog/api/errors.hpp"
+#include "pushmog/api/json_text.hpp"
 #include "pushmog/api/plan_json.hpp"
+#include "pushmog/api/render_request.hpp"
 #include "pushmog/api/scene_json.hpp"
 #include "pushmog/api/scene_request.hpp"
+#include "pushmog/drawing/figure_writers.hpp"
+#include "pushmog/drawing/plan_drawing.hpp"
 #include "pushmog/planner/perception.hpp"
 #include "pushmog/planner/policy.hpp"
 #include "pushmog/planner/scene_generator.hpp"
@@ -72,6 +77,26 @@ void render_scene_file(const RenderCommand& command) {
   write_text(command.output, as_text(command.jpeg ? perception::encode_jpeg(rendering.colour)
                                                   : perception::encode_png(rendering.colour)));
   if (rendering.depth) write_text(command.depth_output, as_text(perception::encode_png(*rendering.depth)));
+}
+
+void draw_plan_file(const DrawCommand& command) {
+  nlohmann::json body = api::parse_json_text(read_text(command.input));
+  if (!command.scene_path.empty()) {
+    nlohmann::json scene = api::parse_json_text(read_text(command.scene_path));
+    if (!scene.is_object()) throw api::RequestError(command.scene_path + ": not a JSON object");
+    scene["plan"] = std::move(body);
+    body = std::move(scene);
+  }
+  if (!body.is_object()) throw api::RequestError(command.input + ": not a JSON object");
+  if (body.contains("steps") && !body.contains("objects") && !body.contains("perceived_scene")) {
+    throw std::invalid_argument(command.input + " is a plan without its scene: name the scene file with --scene");
+  }
+  const api::RenderRequest request = api::parse_render_request(body);
+  const planner::Plan plan = request.plan ? *request.plan : planner::make_plan(request.scene.scene, request.scene.options);
+  drawing::PlanDrawingOptions options;
+  options.pixels_per_metre = command.pixels_per_metre;
+  const drawing::Figure figure = drawing::draw_plan(request.scene.scene, plan, request.scene.options.gripper, options);
+  write_text(command.output, command.png ? as_text(drawing::to_png(figure)) : drawing::to_svg(figure));
 }
 
 void plan_demo_scene(const DemoCommand& command) {

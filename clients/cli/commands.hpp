@@ -39,6 +39,18 @@ struct RenderCommand {
 };
 void render_scene_file(const RenderCommand& command);
 
+// A drawing of a plan over its scene (SVG, or PNG): `input` is a scene request, planned here
+// unless it holds a "plan", or a POST /v1/plan answer of an image (with "perceived_scene");
+// with `scene_path`, `input` is the plan and that file its scene.
+struct DrawCommand {
+  std::string input;       // "-" is stdin
+  std::string scene_path;  // none when empty
+  std::string output;      // stdout when empty
+  bool png = false;
+  double pixels_per_metre = 1000.0;
+};
+void draw_plan_file(const DrawCommand& command);
+
 // A generated scene (default generator seed) and its plan, printed indented: what the
 // README's run command shows.
 struct DemoCommand {

@@ -1,4 +1,4 @@
-// pushmog: generate and render scenes, plan scene files, print a demo plan.
+// pushmog: generate and render scenes, plan scene files and draw their plans, print a demo plan.
 // Exit codes: 0 done, 1 I/O or internal error, 2 bad input (usage, request, generator params).
 #include <cstdint>
 #include <iostream>
@@ -110,6 +110,20 @@ int main(int argc, char** argv) {
   CLI::Option* plan_seed_option = plan->add_option("--seed", plan_seed, "Override options.seed");
   plan->add_flag("--pretty", plan_command.pretty, "Indent the JSON");
 
+  CLI::App* draw = app.add_subcommand("render", "Draw a plan over its scene as SVG (or PNG), as POST /v1/render does");
+  cli::DrawCommand draw_command;
+  std::string draw_format = "svg";
+  draw->add_option("input", draw_command.input,
+                   "Scene JSON (planned here unless it holds a \"plan\"), an image plan answer, or with --scene a plan; "
+                   "- for stdin")
+      ->required();
+  draw->add_option("--scene", draw_command.scene_path, "The scene the input plan was made for");
+  draw->add_option("--format", draw_format, "svg or png")->capture_default_str()->check(CLI::IsMember({"svg", "png"}));
+  draw->add_option("--pixels-per-metre", draw_command.pixels_per_metre, "SVG units or PNG pixels per table metre")
+      ->capture_default_str()
+      ->check(CLI::Range(100.0, 5000.0));
+  draw->add_option("--out,-o", draw_command.output, "Output file (default: stdout)");
+
   CLI::App* demo = app.add_subcommand("demo", "Plan a generated scene (default seed) and print it");
   cli::DemoCommand demo_command;
   std::string demo_policy;
@@ -137,6 +151,10 @@ int main(int argc, char** argv) {
     render_settings.tilt = tilt_deg * std::numbers::pi / 180.0;
     render_settings.tilt_direction = tilt_direction_deg * std::numbers::pi / 180.0;
     return run([&] { cli::render_scene_file(render_command); });
+  }
+  if (draw->parsed()) {
+    draw_command.png = draw_format == "png";
+    return run([&] { cli::draw_plan_file(draw_command); });
   }
   if (plan->parsed()) {
     if (plan_policy_option->count() > 0) plan_command.policy = planner::policy_from_string(plan_policy);

@@ -3,6 +3,7 @@ add_library(pushmog_client STATIC
   src/client_options.cpp
   src/errors.cpp
   src/planning_client.cpp
+  src/render_target.cpp
   src/request_body.cpp
   src/request_ids.cpp
   src/response.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "pushmog/planner/squeeze.hpp"
@@ -116,8 +117,13 @@ Axis oriented(const ConvexPolygon& hull, double angle) {
   return {angle, a * (0.5 * (alo + ahi)) + p * (0.5 * (plo + phi))};
 }
 
-std::vector<Axis> candidates(const ConvexPolygon& hull, std::span<const Body> allowed_bodies, const GraspParams& params) {
-  std::vector<Axis> out;
+// Calls `visit` with each candidate in order until it returns false. They are made one at a
+// time: the largest grid the api allows has some 700,000, and a search that ends early never
+// pays for building (and holding, 17 MB) the rest.
+template <typename Visit>
+void for_each_candidate(const ConvexPolygon& hull, std::span<const Body> allowed_bodies, const GraspParams& params,
+                        Visit&& visit) {
+  std::vector<Axis> boxes;
   if (allowed_bodies.size() >= 2) {
     double far = -1.0;
     Vec2 dir;
@@ -129,22 +135,26 @@ std::vector<Axis> candidates(const ConvexPolygon& hull, std::span<const Body> al
           dir = d;
         }
       }
-    out.push_back(oriented(hull, angle_of(dir)));
-    out.push_back(oriented(hull, angle_of(dir) + 0.5 * std::numbers::pi));
+    boxes.push_back(oriented(hull, angle_of(dir)));
+    boxes.push_back(oriented(hull, angle_of(dir) + 0.5 * std::numbers::pi));
   }
   const double narrow = angle_of(minimum_width(hull).normal);
-  out.push_back(oriented(hull, narrow));
-  out.push_back(oriented(hull, narrow + 0.5 * std::numbers::pi));
+  boxes.push_back(oriented(hull, narrow));
+  boxes.push_back(oriented(hull, narrow + 0.5 * std::numbers::pi));
+  for (const Axis& axis : boxes) {
+    if (!visit(axis)) return;
+  }
   const Aabb& box = hull.bounds();
   for (int gy = 0; gy < params.grid_y; ++gy) {
     for (int gx = 0; gx < params.grid_x; ++gx) {
       const Vec2 q{box.min.x + (gx + 0.5) * (box.max.x - box.min.x) / params.grid_x,
                    box.min.y + (gy + 0.5) * (box.max.y - box.min.y) / params.grid_y};
       if (!point_in(hull, q)) continue;
-      for (int k = 0; k < params.angles; ++k) out.push_back({std::numbers::pi * k / params.angles, q});
+      for (int k = 0; k < params.angles; ++k) {
+        if (!visit(Axis{std::numbers::pi * k / params.angles, q})) return;
+      }
     }
   }
-  return out;
 }
 
 // Opening that clears the allowed objects under the pads by pad_clearance, or nullopt when no
@@ -168,6 +178,25 @@ std::optional<double> opening_for(const Axis& axis, std::span<const Body> allowe
   return std::min(gripper.max_opening, 2.0 * (extent + params.pad_clearance));
 }
 
+// Counts a search's work and polls the interrupt every kPollEvery units: often enough that polls
+// come well under a millisecond apart (about 0.1 ms on table-20 in Release), seldom enough that
+// the poll (a clock read, for the server's deadline) costs nothing measurable.
+class WorkMeter {
+ public:
+  explicit WorkMeter(const Interrupt& interrupt) : interrupt_(interrupt) {}
+
+  void add() {
+    if (!interrupt_ || ++done_ < kPollEvery) return;
+    done_ = 0;
+    if (interrupt_()) throw PlanningInterrupted();
+  }
+
+ private:
+  static constexpr int kPollEvery = 256;
+  const Interrupt& interrupt_;
+  int done_ = 0;
+};
+
 double off_centre(const JawPose& pose, std::span<const Body> bodies, std::span<const int> targets) {
   const Vec2 p = perp(unit_vector(pose.axis));
   double sum = 0.0;
@@ -189,8 +218,12 @@ std::optional<GraspCheck> check_grasp(const World& world, const JawPose& pose, s
   return evaluate(pose, bodies_near(world, box), sorted, grasp_diameters, gripper, params);
 }
 
+std::int64_t grasp_search_work(const GraspParams& params) {
+  return std::int64_t{params.grid_x} * params.grid_y * params.angles * (1 + std::int64_t{params.robustness_samples});
+}
+
 std::optional<GraspStep> plan_grasp(const World& world, const GraspRequest& request, const Gripper& gripper,
-                                    const GraspParams& params, std::uint64_t seed) {
+                                    const GraspParams& params, std::uint64_t seed, const Interrupt& interrupt) {
   std::vector<int> allowed(request.allowed.begin(), request.allowed.end());
   std::sort(allowed.begin(), allowed.end());
   if (allowed.empty()) return std::nullopt;
@@ -212,15 +245,18 @@ std::optional<GraspStep> plan_grasp(const World& world, const GraspRequest& requ
     double off_centre = 0.0;
   };
   std::optional<Best> best;
-  for (const Axis& axis : candidates(hull, allowed_bodies, params)) {
+  WorkMeter work(interrupt);
+  // Tries one candidate; false ends the search.
+  const auto try_candidate = [&](const Axis& axis) {
+    work.add();
     const auto opening = opening_for(axis, allowed_bodies, request.goal, gripper, params);
-    if (!opening) continue;
+    if (!opening) return true;
     const JawPose pose{axis.center, normalize_axis(axis.angle), *opening};
     const auto nominal = evaluate(pose, bodies, allowed, request.grasp_diameters, gripper, params);
-    if (!nominal) continue;
+    if (!nominal) return true;
     const int count = static_cast<int>(nominal->targets.size());
-    if (request.goal == GraspGoal::all && nominal->targets.size() != allowed.size()) continue;
-    if (best && count < best->step.expected_count) continue;
+    if (request.goal == GraspGoal::all && nominal->targets.size() != allowed.size()) return true;
+    if (best && count < best->step.expected_count) return true;
 
     if (samples.empty()) {
       for (int s = 0; s < params.robustness_samples; ++s) samples.push_back(perturbed(bodies, params, seed, s));
@@ -230,10 +266,11 @@ std::optional<GraspStep> plan_grasp(const World& world, const GraspRequest& requ
     const std::size_t need = best && count == best->step.expected_count ? best->held : 0;
     std::size_t held = 0;
     for (std::size_t k = 0; k < samples.size() && held + (samples.size() - k) >= need; ++k) {
+      work.add();
       const auto r = evaluate(pose, samples[k], allowed, request.grasp_diameters, gripper, params);
       if (r && r->targets == nominal->targets) ++held;
     }
-    if (held < need) continue;
+    if (held < need) return true;
     const double robustness = samples.empty() ? 1.0 : static_cast<double>(held) / static_cast<double>(samples.size());
     const double centre = off_centre(pose, bodies, nominal->targets);
     const bool better = !best || count > best->step.expected_count ||
@@ -251,8 +288,10 @@ std::optional<GraspStep> plan_grasp(const World& world, const GraspRequest& requ
       step.closed_width = nominal->closed_width;
       best = Best{std::move(step), held, centre};
     }
-    if (best->step.expected_count == static_cast<int>(allowed.size()) && best->step.robustness >= 1.0) break;
-  }
+    // Nothing beats every allowed object lifted in every sample.
+    return best->step.expected_count < static_cast<int>(allowed.size()) || best->step.robustness < 1.0;
+  };
+  for_each_candidate(hull, allowed_bodies, params, try_candidate);
   if (!best) return std::nullopt;
   return best->step;
 }

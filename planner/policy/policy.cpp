@@ -13,8 +13,18 @@ namespace pushmog::planner {
 
 namespace {
 
+// The single-object fallback's search: a candidate the default grid misses may still exist.
+GraspParams widened(const GraspParams& params) {
+  GraspParams wide = params;
+  wide.angles = std::max(wide.angles, 36);
+  wide.grid_x = std::max(wide.grid_x, 9);
+  wide.grid_y = std::max(wide.grid_y, 9);
+  return wide;
+}
+
 struct Planner {
   const PlanOptions& options;
+  const Interrupt& interrupt;
   World world;
   std::vector<double> d_star;
   Plan plan;
@@ -48,7 +58,7 @@ struct Planner {
   std::optional<GraspStep> best_grasp(const std::vector<int>& objects) const {
     constexpr std::size_t kSubsetLimit = 4;
     auto search = [&](std::span<const int> allowed, GraspGoal goal, const GraspParams& params) {
-      return plan_grasp(world, {allowed, d_star, goal}, options.gripper, params, options.seed);
+      return plan_grasp(world, {allowed, d_star, goal}, options.gripper, params, options.seed, interrupt);
     };
     if (objects.size() > kSubsetLimit) {
       if (auto g = search(objects, GraspGoal::most, options.grasp); g && g->expected_count > 1) return *g;
@@ -67,10 +77,7 @@ struct Planner {
         if (best) return *best;
       }
     }
-    GraspParams wide = options.grasp;
-    wide.angles = std::max(wide.angles, 36);
-    wide.grid_x = std::max(wide.grid_x, 9);
-    wide.grid_y = std::max(wide.grid_y, 9);
+    const GraspParams wide = widened(options.grasp);
     for (const GraspParams* params : std::array<const GraspParams*, 2>{&options.grasp, &wide}) {
       for (int id : objects) {
         const int single[] = {id};
@@ -146,7 +153,7 @@ struct Planner {
         std::vector<int> candidate = group;
         candidate.push_back(id);
         auto grasp = plan_grasp(world, {candidate, d_star, GraspGoal::all}, options.gripper, options.grasp,
-                                options.seed);
+                                options.seed, interrupt);
         if (!grasp) {
           world.translate(id, -moved);
           continue;
@@ -200,17 +207,17 @@ std::vector<Cluster> numbered(const std::vector<std::vector<int>>& members, std:
 
 // Works through the clusters in order (pushing first when `push` is set), then the deferred
 // objects, and fills in the metrics.
-Plan run(Planner& p, std::vector<Cluster> clusters, bool push, const Interrupt& interrupt) {
+Plan run(Planner& p, std::vector<Cluster> clusters, bool push) {
   p.plan.clusters = std::move(clusters);
   for (const Cluster& cluster : p.plan.clusters) {
-    if (interrupt && interrupt()) throw PlanningInterrupted();
+    if (p.interrupt && p.interrupt()) throw PlanningInterrupted();
     if (push && cluster.objects.size() > 1) {
       p.push_and_grasp(cluster.objects, cluster.id);
     } else {
       p.grasp_all(cluster.objects, cluster.id);
     }
   }
-  if (interrupt && interrupt()) throw PlanningInterrupted();
+  if (p.interrupt && p.interrupt()) throw PlanningInterrupted();
   p.grasp_deferred();
   PlanMetrics& m = p.plan.metrics;
   m.clusters = static_cast<int>(p.plan.clusters.size());
@@ -239,10 +246,10 @@ std::vector<Cluster> plan_clusters(const Scene& scene, const PlanOptions& option
 
 Plan make_plan(const Scene& scene, const PlanOptions& options, const Interrupt& interrupt) {
   options.validate();
-  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}, {}};
+  Planner p{options, interrupt, World(scene), minimum_grasp_diameters(scene), {}, {}};
   p.plan.policy = options.policy;
   auto clusters = numbered(clusters_for(scene, options, p.d_star), p.d_star);
-  return run(p, std::move(clusters), options.policy == Policy::push_mog, interrupt);
+  return run(p, std::move(clusters), options.policy == Policy::push_mog);
 }
 
 Plan plan_grasps(const Scene& scene, const std::vector<std::vector<int>>& clusters, const PlanOptions& options,
@@ -266,10 +273,14 @@ Plan plan_grasps(const Scene& scene, const std::vector<std::vector<int>>& cluste
     }
     std::sort(members[k].begin(), members[k].end());
   }
-  Planner p{options, World(scene), minimum_grasp_diameters(scene), {}, {}};
+  Planner p{options, interrupt, World(scene), minimum_grasp_diameters(scene), {}, {}};
   p.plan.policy = options.policy;
   // Objects in no cluster stay on the table, obstacles that the grasps must clear.
-  return run(p, numbered(members, p.d_star), false, interrupt);
+  return run(p, numbered(members, p.d_star), false);
+}
+
+std::int64_t widest_grasp_search_work(const PlanOptions& options) {
+  return grasp_search_work(widened(options.grasp));
 }
 
 PredictedScenes predict_scenes(const Scene& scene, const Plan& plan) {

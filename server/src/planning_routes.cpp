@@ -1,7 +1,7 @@
 // The planner is pure and reads no clock: planning_ms is measured here, around the planner call
 // alone, and the deadline is checked after parsing (a huge body may use it all), by the
-// planner's interrupt between clusters, and once more when the planner returns, so that an
-// answer is never sent after the time the client said it would wait.
+// planner's interrupt (between clusters and within each grasp search), and once more when the
+// planner returns, so that an answer is never sent after the time the client said it would wait.
 #include "planning_routes.hpp"
 
 #include <optional>

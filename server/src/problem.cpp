@@ -127,6 +127,9 @@ Problem problem_from_exception(std::exception_ptr error) {
     return make_problem(ProblemKind::deadline_exceeded, std::string(kDeadlineDetail));
   } catch (const DeadlineExceeded&) {
     return make_problem(ProblemKind::deadline_exceeded, std::string(kDeadlineDetail));
+  } catch (const BadQueryParameter& bad) {
+    return make_problem(ProblemKind::bad_request, "query parameter " + std::string(bad.what()),
+                        {{"", "query parameter " + std::string(bad.what())}});
   } catch (const planner::InvalidScene& invalid) {
     return scene_problem(invalid);
   } catch (const planner::InvalidPolygon& invalid) {

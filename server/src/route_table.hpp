@@ -24,8 +24,9 @@ struct RouteSpec {
 inline constexpr std::string_view kPost = "POST";
 inline constexpr std::string_view kGet = "GET, HEAD";
 
-inline constexpr std::array<RouteSpec, 10> kRoutes{{
+inline constexpr auto kRoutes = std::to_array<RouteSpec>({
     {"/v1/plan", kPost},
+    {"/v1/render", kPost},
     {"/v1/perceive", kPost},
     {"/v1/clusters", kPost},
     {"/v1/pushes", kPost},
@@ -35,7 +36,9 @@ inline constexpr std::array<RouteSpec, 10> kRoutes{{
     {"/metrics", kGet},
     {"/v1/openapi.json", kGet},
     {"/v1/version", kGet},
-}};
+    // The page is static and tells nothing the OpenAPI document does not; its calls need the token.
+    {"/", kGet, Access::open},
+});
 
 // The route label of requests to no known path.
 inline constexpr std::string_view kUnmatchedRoute = "unmatched";

@@ -5,13 +5,16 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "connection_server.hpp"
 #include "perception_routes.hpp"
 #include "planning_routes.hpp"
+#include "render_route.hpp"
 #include "pushmog/api/openapi.hpp"
 #include "request_body.hpp"
 #include "service.hpp"
+#include "web_page.hpp"
 
 namespace pushmog::server {
 namespace {
@@ -72,6 +75,9 @@ httplib::Server::HandlerWithContentReader with_body(Service& service, BodyKinds 
                                                         : *refusal);
       } else if (after_shutdown) {
         answer_problem(service, req, res, make_problem(ProblemKind::unavailable, "the server is shutting down"));
+      } else if constexpr (std::is_same_v<decltype(respond(body)), Picture>) {
+        Picture picture = respond(body);
+        res.set_content(std::move(picture.bytes), picture.content_type);
       } else {
         res.set_content(respond(body), std::string(kJson));
       }
@@ -110,6 +116,16 @@ httplib::Server::HandlerWithContentReader unrouted(Service& service) {
   };
 }
 
+std::optional<std::string> query_parameter(const httplib::Request& req, const char* name) {
+  if (!req.has_param(name)) return std::nullopt;
+  return req.get_param_value(name);
+}
+
+RenderQuery render_query(const httplib::Request& req) {
+  return parse_render_query(query_parameter(req, "format"), query_parameter(req, "pixels_per_metre"),
+                            req.get_header_value("Accept"));
+}
+
 }  // namespace
 
 void add_routes(httplib::Server& http, Service& service) {
@@ -118,6 +134,12 @@ void add_routes(httplib::Server& http, Service& service) {
               if (body.is_image) return image_answer(service, "/v1/plan", body, answer_plan_image);
               return answer_plan(body.json, service.config.limits, current_exchange().received);
             }));
+  http.Post("/v1/render", [&service](const httplib::Request& req, httplib::Response& res,
+                                     const httplib::ContentReader& reader) {
+    with_body(service, BodyKinds::json, [&service, &req](const RequestBody& body) {
+      return answer_render(body.json, render_query(req), service.config.limits, current_exchange().received);
+    })(req, res, reader);
+  });
   http.Post("/v1/perceive", with_body(service, BodyKinds::images, [&service](const RequestBody& body) {
               return image_answer(service, "/v1/perceive", body, answer_perceive);
             }));
@@ -145,6 +167,12 @@ void add_routes(httplib::Server& http, Service& service) {
   http.Get("/v1/openapi.json", guarded(service, [](const httplib::Request&, httplib::Response& res) {
              const std::string_view document = api::openapi_json();
              res.set_content(document.data(), document.size(), std::string(kJson));
+           }));
+  http.Get("/", guarded(service, [](const httplib::Request&, httplib::Response& res) {
+             res.set_header("Content-Security-Policy", std::string(web_page_security_policy()));
+             res.set_header("X-Content-Type-Options", "nosniff");
+             const std::string_view page = web_page();
+             res.set_content(page.data(), page.size(), "text/html; charset=utf-8");
            }));
 
   // After every route: cpp-httplib tries handlers in the order they were added.

@@ -12,7 +12,7 @@ add_library(pushmog_sim_bench STATIC
   src/bench_run.cpp
 )
 target_include_directories(pushmog_sim_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pushmog_sim_bench PUBLIC pushmog_sim_world nlohmann_json::nlohmann_json)
+target_link_libraries(pushmog_sim_bench PUBLIC pushmog_sim_world pushmog_drawing nlohmann_json::nlohmann_json)
 
 add_executable(pushmog-bench main.cpp)
 target_link_libraries(pushmog-bench PRIVATE pushmog_sim_bench pushmog_api CLI11::CLI11)

@@ -61,7 +61,13 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--json", json_path, "Write every result and per-step record to this file");
-  app.add_option("--frames", frames_dir, "Write a top-down SVG per step into this directory");
+  app.add_option("--frames", frames_dir,
+                 "Write a picture per step into this directory: the step drawn as /v1/render draws a plan, "
+                 "and where physics left the objects");
+  std::string frame_format = "svg";
+  app.add_option("--frames-format", frame_format, "svg or png")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"svg", "png"}));
   std::vector<std::string> scene_files;
   app.add_option("--scene", scene_files, "Scene JSON files (as pushmog scene generate writes them) instead of placed ones");
   app.add_option("--object-set", object_set, "Object set JSON")->capture_default_str();
@@ -85,6 +91,7 @@ int main(int argc, char** argv) {
     config.policies = policies_named(policy);
     config.object_set = bench::load_object_set(object_set);
     if (!frames_dir.empty()) config.frames = frames_dir;
+    config.frame_format = frame_format == "png" ? bench::FrameFormat::png : bench::FrameFormat::svg;
     for (const std::string& file : scene_files) {
       std::ifstream in(file);
       if (!in) throw std::invalid_argument("--scene " + file + ": cannot be read");

@@ -68,6 +68,46 @@ check "render deterministic" cmp -s "$work/again.png" "$work/again-2.png"
 check "bad render settings exit 2" test $? -eq 2
 check "bad render settings named" grep -q 'supersampling' "$work/err.txt"
 
+# Drawing plans: SVG (well-formed, its groups as the plan has them) or PNG, of a scene planned here,
+# of a plan with its scene, and refusals naming what is wrong.
+svg_counts() {  # svg_counts FILE: "objects clusters pushes grasps" as the SVG's groups count them
+  /usr/bin/python3 - "$1" << 'PY'
+import sys, xml.etree.ElementTree as tree
+root = tree.parse(sys.argv[1]).getroot()
+groups = [g.get("class", "") for g in root.iter("{http://www.w3.org/2000/svg}g")]
+print(*(sum(1 for c in groups if c == name) for name in ("object", "cluster", "step push", "step grasp")))
+PY
+}
+svg_data() {  # svg_data FILE: the root's "objects clusters pushes grasps" data attributes
+  /usr/bin/python3 -c 'import sys, xml.etree.ElementTree as t; r = t.parse(sys.argv[1]).getroot()
+print(*(r.get("data-" + n) for n in ("objects", "clusters", "pushes", "grasps")))' "$1"
+}
+"$pushmog" render "$data/scene-small.json" -o "$work/small.svg"
+check "render a scene exits 0" test $? -eq 0
+check "render a scene: the example's groups" test "$(svg_counts "$work/small.svg")" = "3 2 1 2"
+"$pushmog" render "$work/sog.json" --scene "$data/scene-small.json" > "$work/sog.svg"
+check "render a plan with its scene: drawn as given" test "$(svg_counts "$work/sog.svg")" = "3 3 0 3"
+jq --slurpfile plan "$work/mog.json" '.plan = $plan[0]' "$data/scene-small.json" | "$pushmog" render - > "$work/mog.svg"
+check "render a scene holding its plan" test "$(svg_counts "$work/mog.svg")" = "3 $(jq '.metrics.clusters' "$work/mog.json") 0 $(jq '.metrics.trips' "$work/mog.json")"
+"$pushmog" render "$data/scene-small.json" --format png --pixels-per-metre 500 -o "$work/small-drawn.png"
+check "render --format png writes a PNG" cmp -s -n 8 <(printf '\x89PNG\r\n\x1a\n') "$work/small-drawn.png"
+"$pushmog" render "$work/plan.json" > /dev/null 2> "$work/err.txt"
+check "render a plan without its scene exits 2" test $? -eq 2
+check "render a plan without its scene says --scene" grep -q -- '--scene' "$work/err.txt"
+jq '.steps[0].object = "zz"' "$work/plan.json" > "$work/bad-plan.json"
+"$pushmog" render "$work/bad-plan.json" --scene "$data/scene-small.json" > /dev/null 2> "$work/err.txt"
+check "render a bad plan exits 2" test $? -eq 2
+check "render a bad plan names the field" grep -q '/plan/steps/0/object: unknown object id "zz"' "$work/err.txt"
+"$pushmog" render "$data/scene-small.json" --format gif > /dev/null 2>&1
+check "render --format gif exits 2" test $? -eq 2
+
+# The README's drawing of a 34-object plan is one of this tool's drawings.
+docs=$data/../../docs
+check "docs drawing: 34 objects, its groups as its data says" \
+  test "$(svg_counts "$docs/plan-34-objects.svg")" = "$(svg_data "$docs/plan-34-objects.svg")"
+check "docs drawing has 34 objects" test "$(svg_data "$docs/plan-34-objects.svg" | cut -d' ' -f1)" = 34
+check "README shows the docs drawing" grep -q '(docs/plan-34-objects.svg)' "$data/../../README.md"
+
 # Bad input: exit 2, one line naming the pointer.
 printf '%s' '{"objects":[{"id":"x","polygon":[[0.1,0.1],[0.2,0.1],[0.15,0.12],[0.2,0.2],[0.1,0.2]],"height":0.02}]}' > "$work/bad.json"
 "$pushmog" plan "$work/bad.json" > /dev/null 2> "$work/err.txt"

@@ -6,7 +6,8 @@ endif()
 # libFuzzer steers by the coverage of the code under test, not of the target alone: the
 # libraries a request goes through carry its instrumentation (the rest of the build does not
 # pay for it).
-foreach(pushmog_fuzzed IN ITEMS pushmog_geometry_exact pushmog_planner pushmog_perception pushmog_api pushmog_server)
+foreach(pushmog_fuzzed IN ITEMS pushmog_geometry_exact pushmog_planner pushmog_perception pushmog_drawing pushmog_api
+                               pushmog_server)
   target_compile_options(${pushmog_fuzzed} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 

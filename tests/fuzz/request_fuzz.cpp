@@ -1,7 +1,7 @@
 // libFuzzer over the service's request path, in-process: the first byte picks a route (README.md
 // has which), the rest is its JSON body (for the image routes, the JSON part of a request whose
 // image is a small rendered table), answered by the functions the HTTP handlers call
-// (planning_routes.hpp, perception_routes.hpp) under the server's default limits, and a refusal
+// (planning_routes.hpp, render_route.hpp, perception_routes.hpp) under the server's default limits, and a refusal
 // turned into its problem body as the handlers turn it. What no input may cause aborts: a 500, a
 // 503 other than the deadline the request set itself, a body that is not JSON, a problem that
 // contradicts its status. Sanitizer findings abort by themselves.
@@ -21,6 +21,7 @@
 
 #include "perception_routes.hpp"
 #include "planning_routes.hpp"
+#include "render_route.hpp"
 #include "pushmog/planner/perception.hpp"
 #include "pushmog/planner/scene_generator.hpp"
 #include "pushmog/server/config.hpp"
@@ -69,6 +70,22 @@ std::string image_route(server::ImageAnswer (*answer)(const server::ImageParts&,
   return answer(parts, {config().limits, config().image_limits}, Clock::now()).body;
 }
 
+[[noreturn]] void fail(std::string_view path, std::string_view what, std::string_view detail) {
+  std::fprintf(stderr, "request_fuzz: %.*s: %.*s\n%.*s\n", static_cast<int>(path.size()), path.data(),
+               static_cast<int>(what.size()), what.data(), static_cast<int>(detail.size()), detail.data());
+  std::abort();
+}
+
+// A drawing is not JSON: its bytes are checked here, and the JSON check after it passes.
+std::string render_route(server::RenderFormat format, std::string_view body) {
+  const server::RenderQuery query{format, format == server::RenderFormat::png ? 200.0 : 1000.0};
+  const server::Picture picture = server::answer_render(body, query, config().limits, Clock::now());
+  const bool drawn = format == server::RenderFormat::svg ? picture.bytes.starts_with("<svg ")
+                                                         : picture.bytes.starts_with("\x89PNG\r\n\x1a\n");
+  if (!drawn) fail("/v1/render", "the answer is not the drawing asked for", picture.bytes.substr(0, 200));
+  return "{}";
+}
+
 struct Route {
   std::string_view path;
   std::string (*answer)(std::string_view body);
@@ -78,11 +95,13 @@ struct Route {
 // The routes that differ in what they read or answer, /v1/plan's JSON and image forms apart. An
 // image request costs as much as ten JSON ones: the image routes get a value each, so that the
 // fuzzer's time goes mostly to the JSON routes.
-constexpr std::array<Route, 6> kRoutes{{
-    {"/v1/plan", [](std::string_view body) { return json_route(server::answer_plan, body); }, 4},
+constexpr std::array<Route, 8> kRoutes{{
+    {"/v1/plan", [](std::string_view body) { return json_route(server::answer_plan, body); }, 3},
+    {"/v1/render", [](std::string_view body) { return render_route(server::RenderFormat::svg, body); }, 1},
     {"/v1/clusters", [](std::string_view body) { return json_route(server::answer_clusters, body); }, 3},
     {"/v1/pushes", [](std::string_view body) { return json_route(server::answer_pushes, body); }, 3},
-    {"/v1/grasps", [](std::string_view body) { return json_route(server::answer_grasps, body); }, 4},
+    {"/v1/grasps", [](std::string_view body) { return json_route(server::answer_grasps, body); }, 3},
+    {"/v1/render", [](std::string_view body) { return render_route(server::RenderFormat::png, body); }, 1},
     {"/v1/perceive", [](std::string_view body) { return image_route(server::answer_perceive, body); }, 1},
     {"/v1/plan", [](std::string_view body) { return image_route(server::answer_plan_image, body); }, 1},
 }};
@@ -99,12 +118,6 @@ const Route& route_of(std::uint8_t first) {
     slot -= route.share;
   }
   return kRoutes.back();
-}
-
-[[noreturn]] void fail(std::string_view path, std::string_view what, std::string_view detail) {
-  std::fprintf(stderr, "request_fuzz: %.*s: %.*s\n%.*s\n", static_cast<int>(path.size()), path.data(),
-               static_cast<int>(what.size()), what.data(), static_cast<int>(detail.size()), detail.data());
-  std::abort();
 }
 
 nlohmann::json parse_answer(std::string_view path, const std::string& body) {

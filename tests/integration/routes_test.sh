@@ -2,7 +2,7 @@
 # Every route's happy path against the real server, asserting the answers' content: the plan,
 # clusters, pushes and grasps of the hand-worked example (clusters {a, b} and {c}, one fork push
 # of b, a grasp of both), the same example perceived from its image (PNG, JPEG, multipart with
-# depth) and planned from it, health, version, metrics, the OpenAPI document, request ids, the
+# depth) and planned from it, the drawing of both, the page, health, version, metrics, the OpenAPI document, request ids, the
 # access log and a clean exit on SIGTERM.
 # Usage: routes_test.sh SERVER_BINARY PUSHMOG_CLI DATA_DIR
 here=$(cd "$(dirname "$0")" && pwd)
@@ -161,6 +161,30 @@ check_eq "perceive answer re-posted status" 200 "$(post_json /v1/plan "$perceive
 check "perceive answer re-posted: the image's plan" cmp -s <(without_timing "$LAST_BODY") \
   <(without_timing <(jq 'del(.perceived_scene)' "$WORK/image-plan.json"))
 
+# ---- POST /v1/render: the example drawn (well-formed SVG, its groups as the plan has them), as
+# PNG when asked, the image plan above drawn over its perceived scene, and the page
+svg_counts() {  # svg_counts FILE: "objects clusters pushes grasps" as the SVG's groups count them
+  /usr/bin/python3 - "$1" << 'PY'
+import sys, xml.etree.ElementTree as tree
+root = tree.parse(sys.argv[1]).getroot()
+groups = [g.get("class", "") for g in root.iter("{http://www.w3.org/2000/svg}g")]
+print(*(sum(1 for c in groups if c == name) for name in ("object", "cluster", "step push", "step grasp")))
+PY
+}
+check_eq "render status" 200 "$(post_json /v1/render "$scene")"
+check_eq "render content type" image/svg+xml "$(media_type)"
+cp "$LAST_BODY" "$WORK/plan.svg"
+check_eq "render: objects, clusters, pushes and grasps drawn" "3 2 1 2" "$(svg_counts "$WORK/plan.svg")"
+check_eq "render PNG status" 200 "$(post_json /v1/render "$scene" -H 'Accept: image/png')"
+check_eq "render PNG content type" image/png "$(media_type)"
+check_eq "render PNG signature" 89504e470d0a1a0a "$(head -c 8 "$LAST_BODY" | od -An -tx1 | tr -d ' \n')"
+check_eq "render an image plan answer status" 200 "$(post_json /v1/render "$WORK/image-plan.json")"
+check_eq "render an image plan answer: drawn over its scene" "3 2 1 2" "$(svg_counts "$LAST_BODY")"
+check_eq "render a bad format" 400 "$(post_json '/v1/render?format=tiff' "$scene")"
+check "render a bad format: the problem names it" jq -e '.detail | contains("format")' "$LAST_BODY"
+check_eq "page status" 200 "$(request GET /)"
+check_eq "page content type" text/html "$(media_type)"
+
 # ---- GET /v1/version and the OpenAPI document
 check_eq "version status" 200 "$(request GET /v1/version)"
 check_eq "version content type" application/json "$(media_type)"
@@ -180,8 +204,8 @@ else
   fail "openapi equals api/openapi.yaml" "/usr/bin/python3 cannot import yaml (install python3-yaml)"
 fi
 check "openapi documents every route" jq -e '.paths | keys | sort ==
-  ["/livez", "/metrics", "/readyz", "/v1/clusters", "/v1/grasps", "/v1/openapi.json", "/v1/perceive", "/v1/plan",
-   "/v1/pushes", "/v1/version"]' \
+  ["/", "/livez", "/metrics", "/readyz", "/v1/clusters", "/v1/grasps", "/v1/openapi.json", "/v1/perceive",
+   "/v1/plan", "/v1/pushes", "/v1/render", "/v1/version"]' \
   "$LAST_BODY"
 
 # ---- request ids: echoed when valid, generated when absent or invalid, written in the log

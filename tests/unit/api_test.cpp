@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pushmog/api/errors.hpp"
@@ -509,6 +510,56 @@ TEST(Validation, PredictedScenesOnlyForSmallScenes) {
   request["options"] = {{"predicted_scenes", true}};
   EXPECT_EQ(problems_of(request, limits),
             one("/options/predicted_scenes", "only for scenes of at most 2 objects"));
+}
+
+TEST(Validation, GraspSearchOptionsAreLimitedTogether) {
+  const std::string rest =
+      " (limit 1048576; grid_x and grid_y count as at least 9 and angles as at least 36, as in the single-object "
+      "fallback search)";
+  Json request = example();
+  // Each option at its own maximum: 3.6 s of planning for tests/data/table-20.json without the limit.
+  request["options"] = {{"grid_x", 64}, {"grid_y", 64}, {"angles", 180}, {"robustness_samples", 256}};
+  EXPECT_EQ(problems_of(request),
+            one("/options", "grasp search too large: grid_x * grid_y * angles * (1 + robustness_samples) = "
+                            "189480960" + rest));
+  // One sample more than the limit allows.
+  request["options"] = {{"grid_x", 64}, {"grid_y", 64}, {"angles", 64}, {"robustness_samples", 4}};
+  EXPECT_EQ(problems_of(request),
+            one("/options", "grasp search too large: grid_x * grid_y * angles * (1 + robustness_samples) = "
+                            "1310720" + rest));
+  // 4096 * 9 alone, but the fallback search tries 36 angles.
+  request["options"] = {{"grid_x", 64}, {"grid_y", 64}, {"angles", 1}, {"robustness_samples", 8}};
+  EXPECT_EQ(problems_of(request),
+            one("/options", "grasp search too large: grid_x * grid_y * angles * (1 + robustness_samples) = "
+                            "1327104" + rest));
+}
+
+TEST(Validation, GraspSearchOptionsAtTheLimitPlan) {
+  Json request = example();
+  request["options"] = {{"grid_x", 64}, {"grid_y", 64}, {"angles", 64}, {"robustness_samples", 3}};
+  const SceneRequest parsed = parse_scene_request_text(request.dump());
+  EXPECT_EQ(planner::widest_grasp_search_work(parsed.options), Limits{}.max_grasp_search_work);
+  const planner::Plan plan = planner::make_plan(parsed.scene, parsed.options);
+  EXPECT_EQ(plan.metrics.infeasible_grasps, 0);
+  EXPECT_EQ(plan.metrics.trips, 2);
+  // Each option may reach its own maximum while the others keep their defaults.
+  for (const auto& [name, maximum] : {std::pair{"grid_x", 64}, {"grid_y", 64}, {"angles", 180},
+                                      {"robustness_samples", 256}}) {
+    request["options"] = {{name, maximum}};
+    EXPECT_EQ(problems_of(request), Problems{}) << name;
+  }
+}
+
+TEST(Validation, GraspSearchLimitIsConfigurable) {
+  Limits limits;
+  limits.max_grasp_search_work = 9 * 10 * 36 * 9;  // the defaults' widest search, exactly
+  Json request = example();
+  EXPECT_EQ(problems_of(request, limits), Problems{});
+  request["options"] = {{"robustness_samples", 9}};
+  EXPECT_EQ(problems_of(request, limits),
+            one("/options", "grasp search too large: grid_x * grid_y * angles * (1 + robustness_samples) = 32400 "
+                            "(limit 29160; grid_x and grid_y count as at least 9 and angles as at least 36, as in "
+                            "the single-object fallback search)"));
 }
 
 TEST(Validation, EveryProblemIsCollected) {

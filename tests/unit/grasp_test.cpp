@@ -140,3 +140,28 @@ TEST(Grasp, SameSeedSameGrasp) {
   EXPECT_EQ(g1->jaw_axis, g2->jaw_axis);
   EXPECT_EQ(g1->robustness, g2->robustness);
 }
+
+TEST(Grasp, AnInterruptStopsTheSearchWhereItFires) {
+  // Boxed in so tightly that no candidate holds in every sample: nothing ends the search early.
+  const Scene s = boxed_in(0.0015);
+  const World world(s);
+  const auto d = minimum_grasp_diameters(s);
+  const int only_a[] = {0};
+  GraspParams params;
+  params.robustness_samples = 64;
+  int polls = 0;
+  const auto whole = plan_grasp(world, {only_a, d, GraspGoal::all}, Gripper{}, params, 5, [&] {
+    ++polls;
+    return false;
+  });
+  const auto unpolled = plan_grasp(world, {only_a, d, GraspGoal::all}, Gripper{}, params, 5);
+  ASSERT_TRUE(whole && unpolled);
+  EXPECT_EQ(whole->center, unpolled->center);
+  EXPECT_EQ(whole->robustness, unpolled->robustness);
+  ASSERT_GE(polls, 4);
+  const int stop_at = polls / 2;
+  int calls = 0;
+  const auto fires = [&] { return ++calls == stop_at; };
+  EXPECT_THROW(plan_grasp(world, {only_a, d, GraspGoal::all}, Gripper{}, params, 5, fires), PlanningInterrupted);
+  EXPECT_EQ(calls, stop_at);
+}

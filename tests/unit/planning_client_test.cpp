@@ -1,6 +1,6 @@
 // pushmog::client::PlanningClient against the real service in-process, and against small fakes
 // on loopback for what the service does not do on demand (503, 429, silence, refused
-// connections).
+// connections, answers of the wrong type).
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -36,6 +38,7 @@ const std::string kScenePng = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/sc
 const std::string kTablePng = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/table-20.png");
 const std::string kTableDepth = read_file(std::string(PUSHMOG_EXAMPLES_DIR) + "/table-20-depth.png");
 const Json kScene = Json::parse(kSceneText);
+const std::string kPngSignature = "\x89PNG\r\n\x1a\n";
 
 // Short waits between retries, so that the retry tests run fast.
 ClientOptions options_for(int port) {
@@ -57,6 +60,7 @@ Json untimed(Json answer) {
 struct SeenRequest {
   std::string method;
   std::string path;
+  httplib::Params query;
   std::string body;  // empty for multipart/form-data, whose parts are in `parts`
   httplib::MultipartFormDataMap parts;
   httplib::Headers headers;
@@ -78,7 +82,7 @@ class FakeService {
       {
         const std::lock_guard lock(mutex_);
         index = static_cast<int>(seen_.size());
-        seen_.push_back({request.method, request.path, request.body, request.files, request.headers});
+        seen_.push_back({request.method, request.path, request.params, request.body, request.files, request.headers});
       }
       answer_(index, response);
     };
@@ -122,6 +126,18 @@ void answer_problem(httplib::Response& response, int status, const std::string& 
       Json{{"type", "about:blank"}, {"title", title}, {"status", status}, {"errors", Json::array()}}.dump(),
       "application/problem+json");
 }
+
+// The width of a PNG, from its header chunk (which follows the signature).
+std::uint32_t png_width(const std::string& png) {
+  EXPECT_EQ(png.substr(0, 8), kPngSignature);
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  if (png.size() < 20) return 0;
+  std::uint32_t width = 0;
+  for (int i = 16; i < 20; ++i) width = width << 8 | static_cast<unsigned char>(png[i]);
+  return width;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 // A listener that never accepts: the kernel completes the connection, the request is written
 // into the socket's buffer, and no answer ever comes.
@@ -293,8 +309,177 @@ TEST(PlanningClientService, TheDeadlineIsSentAsDeadlineMs) {
   }
 }
 
+TEST(PlanningClientService, RenderOfASceneIsTheSvgOfItsPlan) {
+  RunningServer running;
+  PlanningClient client(options_for(running.port()));
+  const Rendering svg = client.render(kScene);
+  EXPECT_EQ(svg.content_type.rfind("image/svg+xml", 0), 0u) << svg.content_type;
+  EXPECT_EQ(svg.bytes.rfind("<svg", 0), 0u) << svg.bytes.substr(0, 80);
+  EXPECT_TRUE(contains(svg.bytes, "class=\"pushmog-plan\"")) << svg.bytes.substr(0, 300);
+  // The example's plan: clusters {a, b} and {c}, one fork push of b, a grasp of each cluster.
+  for (const std::string attribute : {"data-clusters=\"2\"", "data-pushes=\"1\"", "data-grasps=\"2\""}) {
+    EXPECT_TRUE(contains(svg.bytes, attribute)) << attribute;
+  }
+  EXPECT_EQ(client.last_attempts(), 1);
+}
+
+TEST(PlanningClientService, RenderOfAPlanBesideItsSceneDrawsThatPlan) {
+  RunningServer running;
+  PlanningClient client(options_for(running.port()));
+  Json sog = kScene;
+  sog["policy"] = "sog";
+  Json body = kScene;  // push-mog: were it planned again, it would have two clusters
+  body["plan"] = client.plan(sog);
+  const Rendering svg = client.render(body);
+  EXPECT_TRUE(contains(svg.bytes, "data-policy=\"sog\""));
+  EXPECT_TRUE(contains(svg.bytes, "data-clusters=\"3\""));
+}
+
+TEST(PlanningClientService, RenderOfAnImagePlanAnswerDrawsItsPerceivedScene) {
+  RunningServer running;
+  ClientOptions options = options_for(running.port());
+  options.deadline = 600000ms;  // sent where the service takes it
+  PlanningClient client(options);
+  const Json plan = client.plan(ImageInput{.image = kScenePng});
+  const Rendering svg = client.render(plan);
+  for (const Json& object : plan.at("perceived_scene").at("objects")) {
+    EXPECT_TRUE(contains(svg.bytes, "data-object=\"" + object.at("id").get<std::string>() + "\"")) << object;
+  }
+  EXPECT_TRUE(contains(svg.bytes, "data-steps=\"" + std::to_string(plan.at("steps").size()) + "\""));
+}
+
+TEST(PlanningClientService, RenderAsPngHasThePngSignatureAndItsScale) {
+  RunningServer running;
+  PlanningClient client(options_for(running.port()));
+  const Rendering fine = client.render(kScene, RenderFormat::png, 1000.0);
+  const Rendering coarse = client.render(kScene, RenderFormat::png, 500.0);
+  EXPECT_EQ(fine.content_type, "image/png");
+  EXPECT_EQ(fine.bytes.substr(0, 8), kPngSignature);
+  EXPECT_GT(png_width(fine.bytes), png_width(coarse.bytes));
+}
+
+TEST(PlanningClientService, RenderOfABadBodyOrScaleIsAProblem) {
+  RunningServer running;
+  PlanningClient client(options_for(running.port()));
+  Json body = kScene;
+  body["plan"] = client.plan(kScene);
+  body["objects"][1]["id"] = "z";  // the plan's b is not in the scene
+  try {
+    client.render(body);
+    FAIL() << "no ProblemError";
+  } catch (const ProblemError& problem) {
+    EXPECT_EQ(problem.status(), 422);
+    EXPECT_EQ(problem.type(), "https://pushmog.dev/problems/invalid-request");
+    ASSERT_FALSE(problem.errors().empty());
+    for (const FieldError& error : problem.errors()) EXPECT_EQ(error.pointer.rfind("/plan/", 0), 0u) << error.pointer;
+  }
+  EXPECT_EQ(client.last_attempts(), 1);
+  try {
+    client.render(kScene, RenderFormat::svg, 5.0);
+    FAIL() << "no ProblemError";
+  } catch (const ProblemError& problem) {
+    EXPECT_EQ(problem.status(), 400);
+    EXPECT_TRUE(contains(problem.detail(), "pixels_per_metre")) << problem.detail();
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // Against fakes: headers, bodies and retries
+
+TEST(PlanningClientFake, RenderSendsTheFormatTheScaleAndTheAcceptedTypes) {
+  FakeService fake([](int, httplib::Response& response) {
+    response.status = 200;
+    response.set_content(kPngSignature + "the rest", "image/png");
+  });
+  ClientOptions options = options_for(fake.port());
+  options.deadline = 900ms;
+  PlanningClient client(options);
+  const Rendering png = client.render(kScene, RenderFormat::png, 1500.5);
+  EXPECT_EQ(png.content_type, "image/png");
+  EXPECT_EQ(png.bytes, kPngSignature + "the rest");
+  client.render(kScene, RenderFormat::png, 1e20);  // the exponent's '+' must not arrive as a space
+  client.render(kScene, RenderFormat::png);
+  const std::vector<SeenRequest> seen = fake.seen();
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_EQ(seen[0].method, "POST");
+  EXPECT_EQ(seen[0].path, "/v1/render");
+  EXPECT_EQ(seen[0].query, (httplib::Params{{"format", "png"}, {"pixels_per_metre", "1500.5"}}));
+  EXPECT_EQ(seen[0].header("Accept"), "image/png, application/problem+json");
+  EXPECT_EQ(seen[0].header("Content-Type"), "application/json");
+  Json expected = kScene;
+  expected["deadline_ms"] = 900;
+  EXPECT_EQ(Json::parse(seen[0].body), expected);
+  EXPECT_EQ(seen[1].query, (httplib::Params{{"format", "png"}, {"pixels_per_metre", "1e+20"}}));
+  EXPECT_EQ(seen[2].query, (httplib::Params{{"format", "png"}}));
+}
+
+TEST(PlanningClientFake, TheDeadlineOfAnImagePlanAnswerGoesIntoItsPerceivedScene) {
+  FakeService fake([](int, httplib::Response& response) { response.set_content("<svg/>", "image/svg+xml"); });
+  ClientOptions options = options_for(fake.port());
+  options.deadline = 900ms;
+  PlanningClient client(options);
+  const Json answer{{"policy", "push-mog"}, {"clusters", Json::array()}, {"steps", Json::array()},
+                    {"metrics", Json::object()}, {"perceived_scene", kScene}};
+  client.render(answer);
+  Json own = answer;
+  own["perceived_scene"]["deadline_ms"] = 40;
+  client.render(own);
+  const std::vector<SeenRequest> seen = fake.seen();
+  ASSERT_EQ(seen.size(), 2u);
+  Json expected = answer;
+  expected["perceived_scene"]["deadline_ms"] = 900;
+  EXPECT_EQ(Json::parse(seen[0].body), expected);
+  EXPECT_EQ(Json::parse(seen[1].body), own);
+}
+
+TEST(PlanningClientFake, ARenderAnswerThatIsNotTheDrawingAskedForIsUnexpected) {
+  FakeService fake([](int index, httplib::Response& response) {
+    response.status = 200;
+    if (index == 0) {
+      answer_json(response);
+    } else {
+      response.set_content(kPngSignature, "image/png");
+    }
+  });
+  PlanningClient client(options_for(fake.port()));
+  for (int call = 0; call < 2; ++call) {  // an SVG is asked for: JSON, then a PNG come
+    try {
+      client.render(kScene);
+      FAIL() << "no UnexpectedResponse";
+    } catch (const UnexpectedResponse& unexpected) {
+      EXPECT_EQ(unexpected.status(), 200);
+      EXPECT_EQ(unexpected.content_type(), call == 0 ? "application/json" : "image/png");
+      EXPECT_TRUE(contains(unexpected.what(), "image/svg+xml")) << unexpected.what();
+    }
+  }
+  EXPECT_EQ(fake.seen().size(), 2u);  // not retried
+}
+
+TEST(PlanningClientFake, ARenderThatMeetsA503IsRetriedWithTheSameRequestId) {
+  FakeService fake([](int index, httplib::Response& response) {
+    if (index == 0) {
+      answer_problem(response, 503, "Service unavailable");
+    } else {
+      response.status = 200;
+      response.set_content("<svg/>", "image/svg+xml; charset=utf-8");
+    }
+  });
+  PlanningClient client(options_for(fake.port()));
+  const Rendering svg = client.render(kScene);
+  EXPECT_EQ(svg.bytes, "<svg/>");
+  EXPECT_EQ(svg.content_type, "image/svg+xml; charset=utf-8");
+  EXPECT_EQ(client.last_attempts(), 2);
+  for (const SeenRequest& request : fake.seen()) EXPECT_EQ(request.header("X-Request-ID"), client.last_request_id());
+}
+
+TEST(PlanningClientFake, ARenderScaleThatIsNotFiniteIsRefusedBeforeSending) {
+  PlanningClient client(options_for(refused_port()));
+  EXPECT_THROW(client.render(kScene, RenderFormat::svg, std::numeric_limits<double>::quiet_NaN()),
+               std::invalid_argument);
+  EXPECT_THROW(client.render(kScene, RenderFormat::png, std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+  EXPECT_EQ(client.last_attempts(), 0);
+}
 
 TEST(PlanningClientFake, SendsTheBearerTokenAndTheDeadlineUnlessTheBodyHasOne) {
   FakeService fake([](int, httplib::Response& response) { answer_json(response); });

@@ -223,3 +223,21 @@ TEST(Policy, AnInterruptStopsPlanningBetweenClusters) {
   EXPECT_EQ(polls, 2);
   EXPECT_NO_THROW(make_plan(s, PlanOptions{}, [] { return false; }));
 }
+
+TEST(Policy, AnInterruptStopsTheGraspSearchOfASingleCluster) {
+  // One object, one cluster: polled before it and before the deferred objects, and every other
+  // time from within its grasp search (which holds 1,000 samples per candidate here).
+  const Scene s = scene_of({square("a", {0.2, 0.2}, 0.03)});
+  PlanOptions o;
+  o.grasp.robustness_samples = 1000;
+  int polls = 0;
+  const Plan whole = make_plan(s, o, [&] {
+    ++polls;
+    return false;
+  });
+  EXPECT_EQ(whole.metrics.trips, 1);
+  ASSERT_GE(polls, 4);
+  int calls = 0;
+  EXPECT_THROW(make_plan(s, o, [&] { return ++calls == 3; }), PlanningInterrupted);
+  EXPECT_EQ(calls, 3);
+}

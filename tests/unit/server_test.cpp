@@ -456,7 +456,7 @@ TEST(Errors, UnknownPathIs404) {
   httplib::Client client = running.client();
   expect_problem(client.Get("/v2/plan"), 404, "not-found", "/v2/plan");
   expect_problem(post(client, "/plan", kSceneText), 404, "not-found", "/plan");
-  expect_problem(client.Get("/"), 404, "not-found", "/");
+  expect_problem(client.Get("/index.html"), 404, "not-found", "/index.html");
 }
 
 TEST(Errors, WrongMethodIs405WithAllow) {
@@ -771,6 +771,23 @@ TEST(OperationRoutes, Version) {
   EXPECT_EQ(version.at("version"), PUSHMOG_VERSION);
   EXPECT_EQ(version.at("api"), "v1");
   EXPECT_EQ(version.at("build").at("cpp_httplib"), CPPHTTPLIB_VERSION);
+}
+
+TEST(OperationRoutes, ThePageIsServedOpenlyWithItsSecurityPolicy) {
+  server::ServerConfig config = test_config();
+  config.token = "s3cret";
+  RunningServer running(config);
+  httplib::Client client = running.client();
+  const auto page = client.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_EQ(page->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_EQ(page->get_header_value("X-Content-Type-Options"), "nosniff");
+  EXPECT_NE(page->get_header_value("Content-Security-Policy").find("default-src 'none'"), std::string::npos);
+  EXPECT_NE(page->body.find("v1/render"), std::string::npos);
+  const auto posted = post(client, "/", "{}", std::string(kJsonType), {{"Authorization", "Bearer s3cret"}});
+  expect_problem(posted, 405, "method-not-allowed", "/");
+  EXPECT_EQ(posted->get_header_value("Allow"), "GET, HEAD");
 }
 
 TEST(OperationRoutes, OpenApiDocument) {

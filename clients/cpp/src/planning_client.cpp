@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "pushmog/client/retry_policy.hpp"
+#include "render_target.hpp"
 #include "request_body.hpp"
 #include "request_ids.hpp"
 #include "response.hpp"
@@ -18,6 +19,7 @@ namespace pushmog::client {
 namespace {
 
 constexpr const char* kJsonType = "application/json";
+constexpr std::string_view kProblemType = "application/problem+json";
 
 ClientOptions validated(ClientOptions options) {
   validate(options);
@@ -46,10 +48,11 @@ struct PlanningClient::Impl {
 
   // One call: attempts until an answer that is not retried, or until the retries are used up.
   // With `retry_statuses` false only transport failures are retried (an answer is the answer).
-  httplib::Response exchange(const std::string& path, const Send& send, bool retry_statuses) {
+  httplib::Response exchange(const std::string& path, const Send& send, bool retry_statuses,
+                             const std::string& accept = kJsonType) {
     last_request_id = ids.next();
     last_attempts = 0;
-    const httplib::Headers headers{{"X-Request-ID", last_request_id}, {"Accept", kJsonType}};
+    const httplib::Headers headers{{"X-Request-ID", last_request_id}, {"Accept", accept}};
     std::optional<std::chrono::seconds> retry_after;
     for (int retry = 0;; ++retry) {
       if (retry > 0) std::this_thread::sleep_for(retry_delay(options, retry, retry_after));
@@ -69,14 +72,17 @@ struct PlanningClient::Impl {
     }
   }
 
-  nlohmann::json post_json(const std::string& path, const nlohmann::json& body) {
-    const std::string text = detail::json_body_text(body, options.deadline);
-    return detail::json_answer(exchange(
+  httplib::Response post_json(const std::string& path, const nlohmann::json& body) {
+    return post_json_text(path, detail::json_body_text(body, options.deadline), kJsonType);
+  }
+
+  httplib::Response post_json_text(const std::string& path, const std::string& text, const std::string& accept) {
+    return exchange(
         path,
         [&text](httplib::Client& client, const std::string& target, const httplib::Headers& headers) {
           return client.Post(target.c_str(), headers, text, kJsonType);
         },
-        true));
+        true, accept);
   }
 
   nlohmann::json post_image(const std::string& path, const ImageInput& image) {
@@ -113,7 +119,7 @@ PlanningClient::PlanningClient(PlanningClient&&) noexcept = default;
 PlanningClient& PlanningClient::operator=(PlanningClient&&) noexcept = default;
 
 nlohmann::json PlanningClient::plan(const nlohmann::json& scene_request) {
-  return impl_->post_json("/v1/plan", scene_request);
+  return detail::json_answer(impl_->post_json("/v1/plan", scene_request));
 }
 
 nlohmann::json PlanningClient::plan(const ImageInput& image) { return impl_->post_image("/v1/plan", image); }
@@ -122,7 +128,17 @@ nlohmann::json PlanningClient::perceive(const ImageInput& image) { return impl_-
 
 nlohmann::json PlanningClient::post(std::string_view path, const nlohmann::json& body) {
   if (!path.starts_with('/')) throw std::invalid_argument("path \"" + std::string(path) + "\" must start with /");
-  return impl_->post_json(std::string(path), body);
+  return detail::json_answer(impl_->post_json(std::string(path), body));
+}
+
+Rendering PlanningClient::render(const nlohmann::json& body, RenderFormat format,
+                                 std::optional<double> pixels_per_metre) {
+  const std::string_view drawing = media_type(format);
+  const std::string accept = std::string(drawing) + ", " + std::string(kProblemType);
+  return detail::rendering_answer(
+      impl_->post_json_text(detail::render_target(format, pixels_per_metre),
+                            detail::render_body_text(body, impl_->options.deadline), accept),
+      drawing);
 }
 
 bool PlanningClient::ready() { return impl_->get("/readyz", false).status == 200; }

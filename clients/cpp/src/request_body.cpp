@@ -5,11 +5,29 @@ namespace pushmog::client {
 std::string_view media_type(ImageType type) { return type == ImageType::jpeg ? "image/jpeg" : "image/png"; }
 
 namespace detail {
+namespace {
+
+bool takes_deadline(const nlohmann::json& body, std::optional<std::chrono::milliseconds> deadline) {
+  return deadline && body.is_object() && !body.contains("deadline_ms");
+}
+
+}  // namespace
 
 std::string json_body_text(const nlohmann::json& body, std::optional<std::chrono::milliseconds> deadline) {
-  if (!deadline || !body.is_object() || body.contains("deadline_ms")) return body.dump();
+  if (!takes_deadline(body, deadline)) return body.dump();
   nlohmann::json with_deadline = body;
   with_deadline["deadline_ms"] = deadline->count();
+  return with_deadline.dump();
+}
+
+std::string render_body_text(const nlohmann::json& body, std::optional<std::chrono::milliseconds> deadline) {
+  const auto perceived = body.is_object() ? body.find("perceived_scene") : body.end();
+  if (perceived == body.end() || !perceived->is_object() || !body.contains("steps")) {
+    return json_body_text(body, deadline);
+  }
+  if (!takes_deadline(*perceived, deadline)) return body.dump();
+  nlohmann::json with_deadline = body;
+  with_deadline["perceived_scene"]["deadline_ms"] = deadline->count();
   return with_deadline.dump();
 }
 

@@ -17,6 +17,11 @@ namespace pushmog::client::detail {
 // has none of its own.
 std::string json_body_text(const nlohmann::json& body, std::optional<std::chrono::milliseconds> deadline);
 
+// The text of a POST /v1/render's body: as json_body_text, but for an image's plan answer (with
+// `perceived_scene` beside `steps`) the deadline goes into the perceived scene, which is where
+// the service reads it: the answer's own fields are the plan's.
+std::string render_body_text(const nlohmann::json& body, std::optional<std::chrono::milliseconds> deadline);
+
 // The parts `image`, then `depth` and `request` when there are any (a `request` part is sent
 // for a deadline alone).
 httplib::MultipartFormDataItems image_parts(const ImageInput& input, std::optional<std::chrono::milliseconds> deadline);

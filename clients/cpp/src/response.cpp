@@ -39,6 +39,27 @@ std::optional<nlohmann::json> parse_capped(const std::string& text) {
   }
 }
 
+bool succeeded(const httplib::Response& response) { return response.status >= 200 && response.status < 300; }
+
+nlohmann::json json_body(const httplib::Response& response, const std::string& content_type) {
+  std::optional<nlohmann::json> body = parse_capped(response.body);
+  if (!body) throw UnexpectedResponse(response.status, content_type, response.body, "the body is not JSON");
+  return std::move(*body);
+}
+
+// A non-2xx answer: the ProblemError its problem body says, else UnexpectedResponse.
+[[noreturn]] void throw_failure(const httplib::Response& response) {
+  const std::string content_type = response.get_header_value("Content-Type");
+  if (media_type_of(content_type) != "application/problem+json") {
+    throw UnexpectedResponse(response.status, content_type, response.body, "an error answer without a problem body");
+  }
+  nlohmann::json body = json_body(response, content_type);
+  if (!body.is_object()) {
+    throw UnexpectedResponse(response.status, content_type, response.body, "the problem body is not a JSON object");
+  }
+  throw ProblemError(response.status, std::move(body), parse_retry_after(response.get_header_value("Retry-After")));
+}
+
 }  // namespace
 
 std::optional<std::chrono::seconds> parse_retry_after(std::string_view value) {
@@ -54,22 +75,22 @@ std::optional<std::chrono::seconds> parse_retry_after(std::string_view value) {
 }
 
 nlohmann::json json_answer(const httplib::Response& response) {
+  if (!succeeded(response)) throw_failure(response);
   const std::string content_type = response.get_header_value("Content-Type");
-  const std::string type = media_type_of(content_type);
-  const bool success = response.status >= 200 && response.status < 300;
-  if (success && type != "application/json") {
+  if (media_type_of(content_type) != "application/json") {
     throw UnexpectedResponse(response.status, content_type, response.body, "a success answer must be JSON");
   }
-  if (!success && type != "application/problem+json") {
-    throw UnexpectedResponse(response.status, content_type, response.body, "an error answer without a problem body");
+  return json_body(response, content_type);
+}
+
+Rendering rendering_answer(httplib::Response&& response, std::string_view media_type) {
+  if (!succeeded(response)) throw_failure(response);
+  std::string content_type = response.get_header_value("Content-Type");
+  if (media_type_of(content_type) != media_type) {
+    throw UnexpectedResponse(response.status, content_type, response.body,
+                             "a success answer must be " + std::string(media_type));
   }
-  std::optional<nlohmann::json> body = parse_capped(response.body);
-  if (!body) throw UnexpectedResponse(response.status, content_type, response.body, "the body is not JSON");
-  if (success) return std::move(*body);
-  if (!body->is_object()) {
-    throw UnexpectedResponse(response.status, content_type, response.body, "the problem body is not a JSON object");
-  }
-  throw ProblemError(response.status, std::move(*body), parse_retry_after(response.get_header_value("Retry-After")));
+  return Rendering{.content_type = std::move(content_type), .bytes = std::move(response.body)};
 }
 
 }  // namespace pushmog::client::detail

@@ -19,11 +19,12 @@ EXIT_UNEXPECTED = 4
 EXIT_USAGE = 64  # sysexits.h's EX_USAGE
 
 POLICIES = ("sog", "mog", "push-mog")
+RENDER_FORMATS = ("svg", "png")
 
 _EXIT_STATUSES = f"""exit statuses: {EXIT_OK} done; {EXIT_NOT_READY} not ready (ready); {EXIT_PROBLEM} the service answered \
 with a problem (its title, detail and bad fields on stderr); {EXIT_TRANSPORT} no answer, after the retries; \
 {EXIT_UNEXPECTED} an answer the contract does not allow; {EXIT_USAGE} bad arguments, or an input that cannot be \
-read or is not JSON (nothing was sent)"""
+read or is not JSON (nothing was sent), or an output file that cannot be written"""
 
 
 class UsageError(Exception):
@@ -47,8 +48,8 @@ def _parser(prog: str | None) -> argparse.ArgumentParser:
     deadline.add_argument("--deadline-ms", type=int, help="the request's deadline_ms, unless it has one")
 
     parser = _Parser(prog=prog, epilog=_EXIT_STATUSES,
-                     description="Plan a scene file, perceive an overhead image, ask whether the planning "
-                                 "service is ready and which version it runs, over its HTTP API.")
+                     description="Plan a scene file, perceive an overhead image, draw a plan, ask whether the "
+                                 "planning service is ready and which version it runs, over its HTTP API.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     plan = commands.add_parser("plan", parents=[common, output, deadline], help="print the plan of a scene file")
     plan.add_argument("scene", help="scene request JSON file, - for stdin")
@@ -58,6 +59,17 @@ def _parser(prog: str | None) -> argparse.ArgumentParser:
     perceive.add_argument("image", help="PNG or JPEG file")
     perceive.add_argument("--depth", help="aligned 16-bit depth PNG")
     perceive.add_argument("--request", help="JSON file of the request part: calibration, perception, options")
+    render = commands.add_parser("render", parents=[common, deadline],
+                                 help="write a drawing of a plan (SVG or PNG) to stdout or a file")
+    render.add_argument("plan", metavar="FILE",
+                        help="scene request JSON file (planned, then drawn), a plan answer of an image, or with "
+                             "--scene a plan; - for stdin")
+    render.add_argument("--scene", help="scene request JSON file to draw the plan FILE over, as it is")
+    render.add_argument("--format", choices=RENDER_FORMATS, default="svg",
+                        help="the drawing's format (default: %(default)s)")
+    render.add_argument("--pixels-per-metre", type=float,
+                        help="SVG user units and PNG pixels per table metre (default: the service's)")
+    render.add_argument("-o", "--output", help="file to write the drawing to (default: stdout)")
     commands.add_parser("ready", parents=[common], help="exit 0 when the service is ready, 1 when not")
     commands.add_parser("version", parents=[common, output], help="print the service's version")
     return parser
@@ -80,6 +92,18 @@ def _read_json(path: str) -> Any:
         raise UsageError(f"{path} is not JSON: {error}") from error
 
 
+def _write(path: str | None, data: bytes) -> None:
+    if path is None:
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+        return
+    try:
+        with open(path, "wb") as file:
+            file.write(data)
+    except OSError as error:
+        raise UsageError(f"cannot write {path}: {error.strerror}") from error
+
+
 def _token(token_file: str | None) -> str | None:
     if token_file is not None:
         # As the service reads its own token file: trailing whitespace (the newline) is not the token's.
@@ -92,6 +116,11 @@ def _run(arguments: argparse.Namespace, client: Client) -> int:
         ready = client.ready()
         print("ready" if ready else "not ready")
         return EXIT_OK if ready else EXIT_NOT_READY
+    if arguments.command == "render":
+        _write(arguments.output, client.render(
+            _read_json(arguments.plan), _read_json(arguments.scene) if arguments.scene is not None else None,
+            arguments.format, arguments.pixels_per_metre))
+        return EXIT_OK
     if arguments.command == "plan":
         scene = _read_json(arguments.scene)
         if arguments.policy is not None:

@@ -10,8 +10,9 @@ from typing import Any
 
 from .base_url import parse_base_url
 from .errors import TransportError
+from .render_request import render_request
 from .request_body import JSON_TYPE, image_parts, json_text
-from .response import Answer, json_answer
+from .response import Answer, json_answer, media_answer
 from .retry import is_retryable_status, parse_retry_after, retry_delay
 
 # The service's own range for deadline_ms.
@@ -129,6 +130,21 @@ class Client:
         `perceived_scene`."""
         return self._post_image("/v1/plan", image, depth, request)
 
+    def render(self, plan_or_scene: dict[str, Any], scene: dict[str, Any] | None = None,
+               format: str = "svg", pixels_per_metre: float | None = None) -> bytes:
+        """POST /v1/render: a drawing of a plan, the SVG's text as UTF-8 bytes or the PNG's bytes.
+
+        `plan_or_scene` is a scene request (the service plans it and draws that plan) or a plan
+        answer of an image (drawn over its `perceived_scene`); with `scene`, a plan, drawn as it
+        is over the scene request `scene`. `format` is "svg" or "png"; `pixels_per_metre` (SVG
+        user units and PNG pixels per table metre) is the service's default when None.
+        """
+        request = render_request(plan_or_scene, scene, format, pixels_per_metre, self._deadline_ms)
+        # The body has the deadline already, where the service reads it.
+        answer = self._exchange("POST", request.target, json_text(request.body, None), JSON_TYPE,
+                                accept=request.accept)
+        return media_answer(answer, request.media_types)
+
     def ready(self) -> bool:
         """GET /readyz answered 200. Any other answer (503 while the replica shuts down) is False
         and is not retried; a TransportError still raises."""
@@ -148,12 +164,13 @@ class Client:
         return json_answer(self._exchange("POST", path, body, content_type))
 
     def _exchange(self, method: str, path: str, body: bytes | None = None,
-                  content_type: str | None = None, retry_statuses: bool = True) -> Answer:
+                  content_type: str | None = None, retry_statuses: bool = True,
+                  accept: str = JSON_TYPE) -> Answer:
         # One call: attempts until an answer that is not retried, or until the retries are used
         # up. With `retry_statuses` false only transport failures are retried.
         self._last_request_id = uuid.uuid4().hex
         self._last_attempts = 0
-        headers = {"X-Request-ID": self._last_request_id, "Accept": JSON_TYPE,
+        headers = {"X-Request-ID": self._last_request_id, "Accept": accept,
                    # An idle kept-alive connection would hold a server worker thread.
                    "Connection": "close"}
         if self._token is not None:

@@ -10,13 +10,18 @@ from typing import Any, NamedTuple
 JSON_TYPE = "application/json"
 
 
-def json_text(body: Any, deadline_ms: int | None) -> bytes:
-    """The body as JSON, with `deadline_ms` added when a deadline is given and the body (an
-    object) has none of its own. Raises ValueError for NaN or an infinity, which JSON cannot
-    carry, before anything is sent."""
+def with_deadline(body: Any, deadline_ms: int | None) -> Any:
+    """The body with `deadline_ms` added when a deadline is given and the body (an object) has
+    none of its own."""
     if deadline_ms is not None and isinstance(body, dict) and "deadline_ms" not in body:
-        body = {**body, "deadline_ms": deadline_ms}
-    return json.dumps(body, allow_nan=False, separators=(",", ":")).encode()
+        return {**body, "deadline_ms": deadline_ms}
+    return body
+
+
+def json_text(body: Any, deadline_ms: int | None) -> bytes:
+    """The body as JSON, with_deadline. Raises ValueError for NaN or an infinity, which JSON
+    cannot carry, before anything is sent."""
+    return json.dumps(with_deadline(body, deadline_ms), allow_nan=False, separators=(",", ":")).encode()
 
 
 class _Part(NamedTuple):

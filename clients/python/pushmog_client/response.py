@@ -1,13 +1,13 @@
-"""An answer of the service to what the caller gets: the JSON of a 2xx, or the error that says
-why there is none."""
+"""An answer of the service to what the caller gets: the body of a 2xx (JSON, or an image's
+bytes), or the error that says why there is none."""
 
 from __future__ import annotations
 
 import json
 from email.message import Message
-from typing import Any, NamedTuple
+from typing import Any, Collection, NamedTuple
 
-from .errors import UnexpectedResponse, problem_error
+from .errors import ClientError, UnexpectedResponse, problem_error
 from .retry import parse_retry_after
 
 
@@ -16,9 +16,21 @@ class Answer(NamedTuple):
     headers: Message
     body: bytes
 
+    @property
+    def content_type(self) -> str:
+        return self.headers.get("Content-Type", "")
 
-def _media_type(content_type: str) -> str:
-    return "".join(content_type.split(";", 1)[0].split()).lower()
+    @property
+    def media_type(self) -> str:
+        """The Content-Type without its parameters, in lower case."""
+        return "".join(self.content_type.split(";", 1)[0].split()).lower()
+
+    @property
+    def succeeded(self) -> bool:
+        return 200 <= self.status < 300
+
+    def unexpected(self, why: str) -> UnexpectedResponse:
+        return UnexpectedResponse(self.status, self.content_type, self.body, why)
 
 
 def _refuse_constant(name: str) -> Any:
@@ -26,28 +38,40 @@ def _refuse_constant(name: str) -> Any:
     raise ValueError(f"{name} is not JSON")
 
 
+def _parsed(answer: Answer) -> Any:
+    try:
+        return json.loads(answer.body, parse_constant=_refuse_constant)
+    # A deeply nested body (a hostile or broken peer's) exhausts the parser's recursion.
+    except (ValueError, RecursionError) as error:
+        raise answer.unexpected("the body is not JSON") from error
+
+
+def _failure(answer: Answer) -> ClientError:
+    # A non-2xx answer: the ProblemError its problem body says, else UnexpectedResponse.
+    if answer.media_type != "application/problem+json":
+        return answer.unexpected("an error answer without a problem body")
+    body = _parsed(answer)
+    if not isinstance(body, dict):
+        return answer.unexpected("the problem body is not a JSON object")
+    return problem_error(answer.status, body, parse_retry_after(answer.headers.get("Retry-After")),
+                         answer.headers.get("X-Request-ID"))
+
+
 def json_answer(answer: Answer) -> Any:
     """The body of a 2xx answer, which must be application/json. Raises a ProblemError for any
     other status with an application/problem+json object body, UnexpectedResponse otherwise."""
-    content_type = answer.headers.get("Content-Type", "")
-    media_type = _media_type(content_type)
-    success = 200 <= answer.status < 300
+    if not answer.succeeded:
+        raise _failure(answer)
+    if answer.media_type != "application/json":
+        raise answer.unexpected("a success answer must be JSON")
+    return _parsed(answer)
 
-    def unexpected(why: str) -> UnexpectedResponse:
-        return UnexpectedResponse(answer.status, content_type, answer.body, why)
 
-    if success and media_type != "application/json":
-        raise unexpected("a success answer must be JSON")
-    if not success and media_type != "application/problem+json":
-        raise unexpected("an error answer without a problem body")
-    try:
-        body = json.loads(answer.body, parse_constant=_refuse_constant)
-    # A deeply nested body (a hostile or broken peer's) exhausts the parser's recursion.
-    except (ValueError, RecursionError) as error:
-        raise unexpected("the body is not JSON") from error
-    if success:
-        return body
-    if not isinstance(body, dict):
-        raise unexpected("the problem body is not a JSON object")
-    raise problem_error(answer.status, body, parse_retry_after(answer.headers.get("Retry-After")),
-                        answer.headers.get("X-Request-ID"))
+def media_answer(answer: Answer, media_types: Collection[str]) -> bytes:
+    """The body of a 2xx answer, which must be of one of `media_types` (such as image/png), as its
+    bytes. Raises as json_answer does for any other status."""
+    if not answer.succeeded:
+        raise _failure(answer)
+    if answer.media_type not in media_types:
+        raise answer.unexpected(f"a success answer must be {' or '.join(media_types)}")
+    return answer.body

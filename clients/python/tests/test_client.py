@@ -20,20 +20,22 @@ import json
 import os
 import re
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 import unittest
+import xml.etree.ElementTree as ElementTree
 from pathlib import Path
 from typing import Any, Callable, NamedTuple
 from unittest import mock
 
 import pushmog_client
-from pushmog_client import (Client, DeadlineExceeded, FieldError, InvalidImage, InvalidRequest, NotFound,
-                            Overloaded, PayloadTooLarge, ProblemError, TransportError, Unauthorized, Unavailable,
-                            UnexpectedResponse, parse_base_url)
+from pushmog_client import (BadRequest, Client, DeadlineExceeded, FieldError, InvalidImage, InvalidRequest,
+                            NotFound, Overloaded, PayloadTooLarge, ProblemError, TransportError, Unauthorized,
+                            Unavailable, UnexpectedResponse, parse_base_url)
 from pushmog_client.retry import is_retryable_status, parse_retry_after, retry_delay
 
 PACKAGE_ROOT = Path(pushmog_client.__file__).resolve().parent.parent
@@ -47,6 +49,8 @@ SCENE_PNG = (DATA / "scene-small.png").read_bytes()
 TABLE_PNG = (DATA / "table-20.png").read_bytes()
 TABLE_DEPTH = (DATA / "table-20-depth.png").read_bytes()
 TOKEN = "s3cret-token"
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+SVG = "{http://www.w3.org/2000/svg}"
 
 # Generous: the machine running the tests may be slow and busy. Nothing is timed against them.
 WAIT = 60.0
@@ -67,6 +71,25 @@ def untimed(answer: dict[str, Any]) -> dict[str, Any]:
     answer = copy.deepcopy(answer)
     del answer["metrics"]["planning_ms"]
     return answer
+
+
+def drawing(svg: bytes) -> ElementTree.Element:
+    """The root of an SVG answer, which must be the service's drawing of a plan."""
+    root = ElementTree.fromstring(svg)
+    if root.tag != SVG + "svg" or "pushmog-plan" not in root.get("class", "").split():
+        raise AssertionError(f"not a drawing of a plan: <{root.tag} class={root.get('class')!r}>")
+    return root
+
+
+def of_class(root: ElementTree.Element, name: str) -> list[ElementTree.Element]:
+    return [element for element in root.iter() if name in element.get("class", "").split()]
+
+
+def png_size(png: bytes) -> tuple[int, int]:
+    """Width and height from a PNG's header chunk, which follows the signature."""
+    if not png.startswith(PNG_SIGNATURE) or png[12:16] != b"IHDR":
+        raise AssertionError(f"not a PNG: {png[:16]!r}")
+    return struct.unpack(">II", png[16:24])
 
 
 def fast_client(url: str, **options: Any) -> Client:
@@ -390,6 +413,77 @@ class TokenTest(unittest.TestCase):
 
 
 @needs_server
+class RenderServiceTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls) -> None:
+        cls.server = RunningServer()
+        cls.addClassCleanup(cls.server.stop)
+
+    def test_a_scene_is_planned_and_drawn(self) -> None:
+        client = fast_client(self.server.url)
+        svg = client.render(SCENE)
+        self.assertTrue(svg.startswith(b"<svg"), svg[:80])
+        root = drawing(svg)
+        # The example's plan: clusters {a, b} and {c}, one fork push of b, a grasp of each cluster.
+        self.assertEqual({name: root.get(f"data-{name}") for name in ("policy", "clusters", "pushes", "grasps")},
+                         {"policy": "push-mog", "clusters": "2", "pushes": "1", "grasps": "2"})
+        self.assertEqual([step.get("data-object") for step in of_class(root, "push")], ["b"])
+        self.assertEqual(sorted(item.get("data-object") for item in of_class(root, "object")), ["a", "b", "c"])
+        self.assertEqual(client.last_attempts, 1)
+        line = f"request_id={client.last_request_id} method=POST route=/v1/render status=200"
+        self.assertEqual(self.server.wait_for_log(line), 1)
+
+    def test_a_plan_beside_its_scene_is_drawn_as_given(self) -> None:
+        client = fast_client(self.server.url)
+        plan = client.plan({**SCENE, "policy": "sog"})
+        root = drawing(client.render(plan, SCENE))  # the scene says push-mog: it is not planned again
+        self.assertEqual((root.get("data-policy"), root.get("data-clusters"), root.get("data-pushes")),
+                         ("sog", "3", "0"))
+        self.assertEqual(len(of_class(root, "grasp")), plan["metrics"]["trips"])
+
+    def test_a_plan_answer_of_an_image_is_drawn_over_its_perceived_scene(self) -> None:
+        client = fast_client(self.server.url, deadline_ms=600000)  # sent where the service takes it
+        plan = client.plan_image(SCENE_PNG)
+        root = drawing(client.render(plan))
+        self.assertEqual(sorted(item.get("data-object") for item in of_class(root, "object")),
+                         sorted(item["id"] for item in plan["perceived_scene"]["objects"]))
+        self.assertEqual(root.get("data-steps"), str(len(plan["steps"])))
+
+    def test_png_has_the_png_signature_and_its_pixels_per_metre(self) -> None:
+        client = fast_client(self.server.url)
+        fine = client.render(SCENE, format="png", pixels_per_metre=1000)
+        coarse = client.render(SCENE, format="png", pixels_per_metre=500)
+        self.assertTrue(fine.startswith(PNG_SIGNATURE))
+        (fine_width, fine_height), (coarse_width, coarse_height) = png_size(fine), png_size(coarse)
+        self.assertGreater(fine_width, coarse_width)
+        self.assertGreater(fine_height, coarse_height)
+
+    def test_a_bad_format_or_scale_is_a_bad_request_naming_the_parameter(self) -> None:
+        client = fast_client(self.server.url)
+        for arguments, name in (({"format": "gif"}, "format"), ({"pixels_per_metre": 5}, "pixels_per_metre")):
+            with self.subTest(name):
+                with self.assertRaises(BadRequest) as raised:
+                    client.render(SCENE, **arguments)
+                problem = raised.exception
+                self.assertEqual(problem.status, 400)
+                self.assertIn(name, problem.detail)
+                self.assertIn(problem.detail, str(problem))
+                self.assertEqual(problem.request_id, client.last_request_id)
+                self.assertEqual(client.last_attempts, 1)
+
+    def test_a_plan_naming_another_scenes_object_is_an_invalid_request_under_plan(self) -> None:
+        client = fast_client(self.server.url)
+        plan = client.plan(SCENE)
+        other = copy.deepcopy(SCENE)
+        other["objects"][1]["id"] = "z"
+        with self.assertRaises(InvalidRequest) as raised:
+            client.render(plan, other)
+        self.assertTrue(raised.exception.errors)
+        for error in raised.exception.errors:
+            self.assertTrue(error.pointer.startswith("/plan/"), error)
+
+
+@needs_server
 class OverloadTest(unittest.TestCase):
     def test_the_service_answers_overloaded_while_its_one_slot_is_held_and_is_retried(self) -> None:
         # A request whose body is still coming is being worked on; a long read timeout keeps it so.
@@ -487,6 +581,60 @@ class FakeServiceTest(FakeTestCase):
         parts = multipart_parts(service.seen[0])
         self.assertEqual(set(parts), {"image"})
         self.assertEqual(parts["image"].get_payload(decode=True), SCENE_PNG)
+
+    def test_render_sends_the_query_the_accepted_types_and_the_plan_beside_the_scene(self) -> None:
+        png = PNG_SIGNATURE + b" the rest"
+        service = self.fake(lambda index, request: Reply(200, {"Content-Type": "image/png"}, png))
+        plan = {"policy": "sog", "clusters": [], "steps": [], "metrics": {}}
+        client = fast_client(service.url, deadline_ms=900)
+        self.assertEqual(client.render(plan, SCENE, format="png", pixels_per_metre=1500.5), png)
+        self.assertEqual(client.render(SCENE, format="png"), png)
+        first, second = service.seen
+        self.assertEqual((first.method, first.path), ("POST", "/v1/render?format=png&pixels_per_metre=1500.5"))
+        self.assertEqual(first.headers["Accept"], "image/png, application/problem+json")
+        self.assertEqual(first.headers["Content-Type"], "application/json")
+        self.assertEqual(json.loads(first.body), {**SCENE, "plan": plan, "deadline_ms": 900})
+        self.assertEqual(second.path, "/v1/render?format=png")
+        self.assertEqual(json.loads(second.body), {**SCENE, "deadline_ms": 900})
+
+    def test_the_deadline_of_an_image_plan_answer_goes_into_its_perceived_scene(self) -> None:
+        service = self.fake(lambda index, request: Reply(200, {"Content-Type": "image/svg+xml"}, b"<svg/>"))
+        answer = {"policy": "push-mog", "clusters": [], "steps": [], "metrics": {}, "perceived_scene": SCENE}
+        fast_client(service.url, deadline_ms=900).render(answer)
+        fast_client(service.url, deadline_ms=900).render({**answer, "perceived_scene": {**SCENE, "deadline_ms": 40}})
+        first, second = (json.loads(request.body) for request in service.seen)
+        self.assertEqual(first, {**answer, "perceived_scene": {**SCENE, "deadline_ms": 900}})
+        self.assertEqual(second["perceived_scene"]["deadline_ms"], 40)
+        self.assertNotIn("deadline_ms", second)
+
+    def test_render_answers_of_another_media_type_are_unexpected(self) -> None:
+        replies = [json_reply(), Reply(200, {"Content-Type": "image/png"}, PNG_SIGNATURE),
+                   Reply(200, {"Content-Type": "image/svg+xml; charset=utf-8"}, b"<svg/>")]
+        service = self.fake(lambda index, request: replies[index])
+        client = fast_client(service.url)
+        for _ in replies[:2]:  # an SVG was asked for: JSON, then a PNG
+            with self.assertRaises(UnexpectedResponse) as raised:
+                client.render(SCENE, format="svg")
+            self.assertEqual(raised.exception.status, 200)
+            self.assertIn("image/svg+xml", str(raised.exception))
+        # The media type is matched without its parameters, and the bytes come as they are.
+        self.assertEqual(client.render(SCENE), b"<svg/>")
+        self.assertEqual(len(service.seen), 3)
+
+    def test_a_format_the_client_does_not_know_is_the_services_to_refuse_or_draw(self) -> None:
+        service = self.fake(lambda index, request: Reply(200, {"Content-Type": "image/png"}, PNG_SIGNATURE))
+        self.assertEqual(fast_client(service.url).render(SCENE, format="webp"), PNG_SIGNATURE)
+        (request,) = service.seen
+        self.assertEqual(request.path, "/v1/render?format=webp")
+        self.assertEqual(request.headers["Accept"], "image/svg+xml, image/png, application/problem+json")
+
+    def test_a_render_that_meets_a_503_is_retried(self) -> None:
+        replies = [problem_reply(503, "Service unavailable"), Reply(200, {"Content-Type": "image/svg+xml"}, b"<svg/>")]
+        service = self.fake(lambda index, request: replies[index])
+        client = fast_client(service.url)
+        self.assertEqual(client.render(SCENE), b"<svg/>")
+        self.assertEqual(client.last_attempts, 2)
+        self.assertEqual({request.headers["X-Request-ID"] for request in service.seen}, {client.last_request_id})
 
     def test_a_503_is_retried_with_the_same_request_id_after_doubling_waits(self) -> None:
         service = self.fake(lambda index, request: problem_reply(503, "Service unavailable") if index < 2
@@ -699,6 +847,20 @@ class OptionsTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             Client(refused_url()).post("v1/plan", SCENE)
 
+    def test_bad_render_arguments_are_refused_before_sending(self) -> None:
+        client = Client(refused_url())
+        cases = [({"pixels_per_metre": float("nan")}, "pixels_per_metre"),
+                 ({"pixels_per_metre": "1000"}, "pixels_per_metre"),
+                 ({"pixels_per_metre": True}, "pixels_per_metre"),
+                 ({"format": None}, "format"),
+                 ({"scene": ["not", "an", "object"]}, "scene")]
+        for arguments, name in cases:
+            with self.subTest(arguments=arguments):
+                with self.assertRaises(ValueError) as raised:
+                    client.render(SCENE, **arguments)
+                self.assertIn(name, str(raised.exception))
+        self.assertEqual(client.last_attempts, 0)
+
     def test_a_body_json_cannot_carry_is_refused_before_sending(self) -> None:
         client = Client(refused_url())
         with self.assertRaises(ValueError):
@@ -757,10 +919,13 @@ class ProblemTextTest(unittest.TestCase):
 # The command line
 
 
+def run_cli_binary(*arguments: str, stdin: bytes = b"", **variables: str) -> subprocess.CompletedProcess[bytes]:
+    return subprocess.run([sys.executable, "-m", "pushmog_client", *arguments], input=stdin, capture_output=True,
+                          timeout=WAIT, env=environment(PYTHONPATH=str(PACKAGE_ROOT), **variables))
+
+
 def run_cli(*arguments: str, stdin: bytes = b"", **variables: str) -> subprocess.CompletedProcess[str]:
-    completed = subprocess.run([sys.executable, "-m", "pushmog_client", *arguments], input=stdin,
-                               capture_output=True, timeout=WAIT,
-                               env=environment(PYTHONPATH=str(PACKAGE_ROOT), **variables))
+    completed = run_cli_binary(*arguments, stdin=stdin, **variables)
     return subprocess.CompletedProcess(completed.args, completed.returncode, completed.stdout.decode(),
                                        completed.stderr.decode())
 
@@ -824,6 +989,39 @@ class CliServiceTest(unittest.TestCase):
         self.assert_exit(completed, 2)
         self.assertIn("HTTP 503", completed.stderr)
 
+    def test_render_writes_the_drawing_to_stdout(self) -> None:
+        completed = run_cli("render", str(DATA / "scene-small.json"), "--url", self.server.url)
+        self.assert_exit(completed, 0)
+        self.assertEqual(drawing(completed.stdout.encode()).get("data-clusters"), "2")
+
+    def test_render_writes_png_bytes_as_they_are(self) -> None:
+        completed = run_cli_binary("render", "-", "--format", "png", "--pixels-per-metre", "800",
+                                   "--url", self.server.url, stdin=SCENE_TEXT)
+        self.assertEqual(completed.returncode, 0, completed.stderr)
+        self.assertEqual(completed.stdout, Client(self.server.url).render(SCENE, format="png", pixels_per_metre=800))
+        self.assertEqual(completed.stderr, b"")
+
+    def test_render_of_a_plan_over_a_scene_into_a_file(self) -> None:
+        plan = self.write("plan.json", json.dumps(Client(self.server.url).plan({**SCENE, "policy": "sog"})))
+        output = Path(self.work.name) / "plan.svg"
+        completed = run_cli("render", plan, "--scene", str(DATA / "scene-small.json"), "-o", str(output),
+                            "--url", self.server.url)
+        self.assert_exit(completed, 0)
+        self.assertEqual(completed.stdout, "")
+        self.assertEqual(drawing(output.read_bytes()).get("data-policy"), "sog")
+
+    def test_render_problems_and_unwritable_outputs(self) -> None:
+        scene = str(DATA / "scene-small.json")
+        refused = run_cli("render", scene, "--pixels-per-metre", "5", "--url", self.server.url)
+        self.assert_exit(refused, 2)
+        self.assertEqual(refused.stdout, "")
+        self.assertIn("error: HTTP 400", refused.stderr)
+        self.assertIn("pixels_per_metre", refused.stderr)
+        unwritable = run_cli("render", scene, "-o", str(Path(self.work.name) / "missing" / "plan.svg"),
+                             "--url", self.server.url)
+        self.assert_exit(unwritable, 64)
+        self.assertIn("cannot write", unwritable.stderr)
+
     def test_ready_and_version(self) -> None:
         ready = run_cli("ready", "--url", self.server.url)
         self.assert_exit(ready, 0)
@@ -858,6 +1056,18 @@ class CliFakeTest(FakeTestCase):
         self.assertEqual(completed.returncode, 4)
         self.assertIn("unexpected answer: HTTP 502", completed.stderr)
 
+    def test_a_render_answer_that_is_no_drawing_is_exit_4_and_prints_nothing(self) -> None:
+        service = self.fake(lambda index, request: json_reply())
+        completed = run_cli("render", str(DATA / "scene-small.json"), "--url", service.url)
+        self.assertEqual(completed.returncode, 4)
+        self.assertEqual(completed.stdout, "")
+        self.assertIn("unexpected answer: HTTP 200 (application/json)", completed.stderr)
+
+    def test_a_render_without_an_answer_is_exit_3(self) -> None:
+        completed = run_cli("render", str(DATA / "scene-small.json"), "--url", refused_url())
+        self.assertEqual(completed.returncode, 3)
+        self.assertIn("3 attempt(s)", completed.stderr)
+
     def test_not_ready_is_exit_1(self) -> None:
         service = self.fake(lambda index, request: Reply(503, {"Content-Type": "application/json"},
                                                          b'{"status": "stopping"}'))
@@ -873,10 +1083,12 @@ class CliFakeTest(FakeTestCase):
         not_json.write_text("{")
         empty_token = Path(work.name) / "token"
         empty_token.write_text("\n")
+        not_an_object = Path(work.name) / "array.json"
+        not_an_object.write_text("[1]")
         scene = str(DATA / "scene-small.json")
         cases = {
             "no command": [],
-            "unknown command": ["render", "--url", service.url],
+            "unknown command": ["draw", "--url", service.url],
             "no scene": ["plan", "--url", service.url],
             "unknown policy": ["plan", scene, "--policy", "greedy", "--url", service.url],
             "unknown option": ["version", "--colour", "--url", service.url],
@@ -886,6 +1098,11 @@ class CliFakeTest(FakeTestCase):
             "bad URL": ["version", "--url", service.url + "/v1"],
             "bad deadline": ["plan", scene, "--deadline-ms", "0", "--url", service.url],
             "empty token": ["version", "--token-file", str(empty_token), "--url", service.url],
+            "unknown render format": ["render", scene, "--format", "gif", "--url", service.url],
+            "render scale not a number": ["render", scene, "--pixels-per-metre", "fine", "--url", service.url],
+            "render scale not finite": ["render", scene, "--pixels-per-metre", "nan", "--url", service.url],
+            "render scene not JSON": ["render", scene, "--scene", str(not_json), "--url", service.url],
+            "render scene not an object": ["render", scene, "--scene", str(not_an_object), "--url", service.url],
         }
         for name, arguments in cases.items():
             with self.subTest(name):

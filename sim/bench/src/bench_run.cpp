@@ -1,7 +1,6 @@
 #include "pushmog/bench/bench_run.hpp"
 
 #include "pushmog/bench/placement.hpp"
-#include "pushmog/bench/svg_frames.hpp"
 #include "pushmog/sim/random.hpp"
 
 namespace pushmog::bench {
@@ -38,7 +37,7 @@ std::vector<PolicyRun> run_bench(const BenchConfig& config, const ProgressCallba
       const std::string label = std::string(planner::to_string(policy)) + " scene " + std::to_string(k + 1) + "/" +
                                 std::to_string(count);
       std::optional<FrameWriter> frames;
-      if (config.frames) frames.emplace(*config.frames, policy, index, options.plan.gripper);
+      if (config.frames) frames.emplace(*config.frames, policy, index, options.plan.gripper, config.frame_format);
       const auto on_step = [&](const StepView& view) {
         if (frames) frames->write(view);
         if (progress) {

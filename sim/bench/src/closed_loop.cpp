@@ -61,7 +61,7 @@ void execute_first_trip(sim::SimWorld& world, const sim::Observation& seen, cons
       trip_done = true;
     }
     result.steps.push_back(std::move(record));
-    if (on_step) on_step({world, seen, planned_against, result.steps.back(), result});
+    if (on_step) on_step({world, seen, plan, planned_against, result.steps.back(), result});
     if (trip_done) return;
   }
 }

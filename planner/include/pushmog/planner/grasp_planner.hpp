@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pushmog/planner/gripper.hpp"
+#include "pushmog/planner/interrupt.hpp"
 #include "pushmog/planner/params.hpp"
 #include "pushmog/planner/plan.hpp"
 #include "pushmog/planner/world.hpp"
@@ -48,8 +49,16 @@ std::optional<GraspCheck> check_grasp(const World& world, const JawPose& pose, s
 // grid_x x grid_y grid over its bounding box kept inside the hull, times `angles` jaw axes.
 // Openings: the targets' extent along the axis plus pad_clearance on each side, capped at the
 // gripper's maximum. A candidate that lifts every allowed object with full robustness ends
-// the search early. `seed` fixes the perturbations. Result: `cluster` left 0, for the caller.
+// the search early. `seed` fixes the perturbations. `interrupt` is polled after every 256
+// units of work (a candidate tried, or one perturbed world it is checked in), so that a
+// deadline stops even the largest search within a small fraction of it: PlanningInterrupted.
+// Result: `cluster` left 0, for the caller.
 std::optional<GraspStep> plan_grasp(const World& world, const GraspRequest& request, const Gripper& gripper,
-                                    const GraspParams& params, std::uint64_t seed);
+                                    const GraspParams& params, std::uint64_t seed, const Interrupt& interrupt = {});
+
+// What one plan_grasp may cost, in worlds a candidate is evaluated in: grid_x * grid_y * angles
+// grid candidates (the few oriented ones aside), each in the world as it is and in
+// robustness_samples perturbed copies of it.
+std::int64_t grasp_search_work(const GraspParams& params);
 
 }  // namespace pushmog::planner

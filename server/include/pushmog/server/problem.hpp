@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -47,6 +48,17 @@ struct Problem {
 class BodyNotAnObject : public api::RequestError {
  public:
   BodyNotAnObject() : api::RequestError("the body must be a JSON object") {}
+};
+
+// A query parameter the route does not take as given: 400, naming the parameter.
+class BadQueryParameter : public std::invalid_argument {
+ public:
+  BadQueryParameter(std::string name, const std::string& message)
+      : std::invalid_argument(name + ": " + message), name_(std::move(name)) {}
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
 };
 
 // The request's deadline_ms passed before its answer was ready.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -11,6 +12,7 @@
 #include "pushmog/client/client_options.hpp"
 #include "pushmog/client/errors.hpp"
 #include "pushmog/client/image_input.hpp"
+#include "pushmog/client/rendering.hpp"
 
 namespace pushmog::client {
 
@@ -36,6 +38,13 @@ class PlanningClient {
   nlohmann::json perceive(const ImageInput& image);
   // POST of a JSON body to another route (/v1/clusters, /v1/pushes, /v1/grasps): its answer.
   nlohmann::json post(std::string_view path, const nlohmann::json& body);
+  // POST /v1/render: a drawing of a plan. `body` is a scene request (planned, then drawn), a
+  // scene request with the plan to draw as `plan`, or a plan answer of an image (drawn over its
+  // `perceived_scene`). `pixels_per_metre` (SVG user units and PNG pixels per table metre) is the
+  // service's default when absent; throws std::invalid_argument, before anything is sent, when
+  // it is not finite.
+  Rendering render(const nlohmann::json& body, RenderFormat format = RenderFormat::svg,
+                   std::optional<double> pixels_per_metre = std::nullopt);
 
   // GET /readyz answered 200. Any other answer (503 while the replica shuts down) is false and
   // is not retried; a TransportError still throws.

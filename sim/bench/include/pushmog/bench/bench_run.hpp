@@ -12,6 +12,7 @@
 #include "pushmog/bench/metrics.hpp"
 #include "pushmog/bench/object_set.hpp"
 #include "pushmog/bench/report_json.hpp"
+#include "pushmog/bench/svg_frames.hpp"
 
 namespace pushmog::bench {
 
@@ -25,6 +26,7 @@ struct BenchConfig {
   CycleTimeModel cycle;
   std::vector<ObjectShape> object_set;
   std::optional<std::filesystem::path> frames;  // a picture per step when set
+  FrameFormat frame_format = FrameFormat::svg;
   // Scenes to run instead of placing the object set (scene files, to compare the bench with a
   // run of the whole cell on the same tables); `scenes` and `objects` then follow from them.
   std::vector<planner::Scene> given_scenes;

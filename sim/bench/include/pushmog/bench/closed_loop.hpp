@@ -73,6 +73,7 @@ struct EpisodeResult {
 struct StepView {
   const sim::SimWorld& world;           // after the step
   const sim::Observation& observation;  // what the step's plan was made from
+  const planner::Plan& plan;            // the trip's plan, in observed indices
   // The footprints the step was planned against (the observation moved by the trip's earlier
   // pushes as the plan predicted them), by observed index.
   const std::vector<planner::ConvexPolygon>& predicted;

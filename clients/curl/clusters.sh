@@ -1,0 +1,7 @@
+#!/bin/sh
+# POST /v1/clusters of a scene request: {policy, clusters, metrics}.
+# Usage: clusters.sh [SCENE.json]   (default: tests/data/scene-small.json)
+set -eu
+. "$(dirname -- "$0")/curl_setup.sh"
+pushmog_curl -H 'Content-Type: application/json' --data-binary "@${1:-$data/scene-small.json}" \
+  "$PUSHMOG_URL/v1/clusters"

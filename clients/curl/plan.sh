@@ -1,0 +1,7 @@
+#!/bin/sh
+# POST /v1/plan of a scene request: the plan, {policy, clusters, steps, metrics}.
+# Usage: plan.sh [SCENE.json]   (default: tests/data/scene-small.json)
+set -eu
+. "$(dirname -- "$0")/curl_setup.sh"
+pushmog_curl -H 'Content-Type: application/json' --data-binary "@${1:-$data/scene-small.json}" \
+  "$PUSHMOG_URL/v1/plan"
