@@ -22,12 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-nlohmann::json parse_object(std::string_view body, const api::Limits& limits) {
-  nlohmann::json json = api::parse_json_text(body, limits);
-  if (!json.is_object()) throw BodyNotAnObject();
-  return json;
-}
-
 // Runs `plan` and returns what it returned with the milliseconds it took.
 template <typename Planning>
 auto timed(Planning&& plan) {
@@ -63,6 +57,12 @@ nlohmann::ordered_json answer(const Request& request, const Deadline& deadline, 
 }
 
 }  // namespace
+
+nlohmann::json parse_object(std::string_view body, const api::Limits& limits) {
+  nlohmann::json json = api::parse_json_text(body, limits);
+  if (!json.is_object()) throw BodyNotAnObject();
+  return json;
+}
 
 std::string answer_text(const nlohmann::ordered_json& answer) {
   return answer.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);

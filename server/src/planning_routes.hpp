@@ -26,6 +26,10 @@ std::string answer_grasps(std::string_view body, const api::Limits& limits, Rece
 // what answer_plan writes, and what an image request's plan is made of.
 nlohmann::ordered_json plan_answer(const api::SceneRequest& request, const Deadline& deadline);
 
+// A JSON route's body read under the limits: throws the api's MalformedJson and NestingTooDeep,
+// and BodyNotAnObject for JSON that is not an object.
+nlohmann::json parse_object(std::string_view body, const api::Limits& limits);
+
 // An answer as the body's text: bytes that are not UTF-8 (from a client's ids) are replaced.
 std::string answer_text(const nlohmann::ordered_json& answer);
 

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "deadline.hpp"
-#include "pushmog/api/json_text.hpp"
 #include "pushmog/api/render_request.hpp"
 #include "pushmog/drawing/figure_writers.hpp"
 #include "pushmog/drawing/plan_drawing.hpp"
@@ -71,9 +70,7 @@ RenderQuery parse_render_query(const std::optional<std::string>& format,
 }
 
 Picture answer_render(std::string_view body, const RenderQuery& query, const api::Limits& limits, Received received) {
-  nlohmann::json json = api::parse_json_text(body, limits);
-  if (!json.is_object()) throw BodyNotAnObject();
-  const api::RenderRequest request = api::parse_render_request(json, limits);
+  const api::RenderRequest request = api::parse_render_request(parse_object(body, limits), limits);
   const Deadline deadline(request.scene.deadline, received);
   deadline.check();
   const planner::Plan plan = request.plan ? *request.plan
