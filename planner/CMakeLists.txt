@@ -31,6 +31,8 @@ add_library(pushmog_planner STATIC
   scene/scene_generator.cpp
   scene/spatial_grid.cpp
   scene/world.cpp
+  scene/footprint_separation.cpp
+  scene/position_fusion.cpp
   clustering/clustering.cpp
   push/fork_push.cpp
   grasp/squeeze.cpp

@@ -4,6 +4,7 @@ add_library(pushmog_cell STATIC
   src/cell_config.cpp
   src/cell_devices.cpp
   src/cell_run.cpp
+  src/group_fusion.cpp
   src/group_match.cpp
   src/plan_view.cpp
   src/planning_request.cpp

@@ -98,6 +98,19 @@ int main(int argc, char** argv) {
   app.add_flag("--no-replan", no_replan,
                "When the grasp planned on what is seen after a trip's pushes takes fewer objects than planned, "
                "grasp what it can take instead of planning the table afresh once");
+  bool no_fusion = false;
+  app.add_flag("--no-fusion", no_fusion,
+               "Plan the grasp after a trip's pushes on the image alone, not fused with where the plan expected "
+               "each object (the camera's error taken as the noise's position std)");
+  app.add_option("--prediction-sigma", config.episode.prediction_sigma,
+                 "Fusion: standard error of a pushed object's predicted position along its push (m)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--fusion-gate", config.episode.gate_sigmas,
+                 "Fusion: an object seen further from its prior than this Mahalanobis distance has moved, and "
+                 "is taken as seen")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--max-trips", config.episode.max_trips, "Trips before giving up on a scene (0: 3 per object)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -160,6 +173,7 @@ int main(int argc, char** argv) {
   try {
     config.episode.reobserve = !grasp_on_predicted;
     config.episode.replan = !no_replan;
+    config.episode.fuse = !no_fusion;
     if (!plan_options.empty()) {
       config.episode.plan = pushmog::api::parse_scene_request_text(R"({"objects": [], "options": )" + plan_options + "}")
                                 .options;

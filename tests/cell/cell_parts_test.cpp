@@ -8,6 +8,7 @@
 #include <random>
 
 #include "pushmog/cell/cell_config.hpp"
+#include "pushmog/cell/group_fusion.hpp"
 #include "pushmog/cell/group_match.hpp"
 #include "pushmog/cell/plan_view.hpp"
 #include "pushmog/cell/table_frame.hpp"
@@ -69,6 +70,9 @@ TEST(CellConfig, DefaultsFillWhatIsNotGiven) {
   EXPECT_EQ(c.planner.policy, "push-mog");
   EXPECT_TRUE(c.run.reobserve);
   EXPECT_DOUBLE_EQ(c.run.match_tolerance, 0.02);
+  EXPECT_DOUBLE_EQ(c.run.camera_sigma, 0.001);
+  EXPECT_DOUBLE_EQ(c.run.prediction_sigma, 0.001);
+  EXPECT_DOUBLE_EQ(c.run.fusion_gate, 3.0);
 }
 
 TEST(CellConfig, EveryPolicyOfTheServiceIsTakenAndNoOther) {
@@ -85,12 +89,18 @@ TEST(CellConfig, EveryPolicyOfTheServiceIsTakenAndNoOther) {
 
 TEST(CellConfig, TheClosedLoopIsConfigured) {
   nlohmann::json c = minimal();
-  c["run"] = {{"reobserve", false}, {"match_tolerance", 0.015}};
+  c["run"] = {{"reobserve", false}, {"match_tolerance", 0.015}, {"camera_sigma", 0.0}, {"prediction_sigma", 0.002},
+              {"fusion_gate", 2.5}};
   const CellConfig read = parse_cell_config(c);
   EXPECT_FALSE(read.run.reobserve);
   EXPECT_DOUBLE_EQ(read.run.match_tolerance, 0.015);
-  c["run"] = {{"reobserve", "yes"}, {"match_tolerance", 0.0}};
+  EXPECT_DOUBLE_EQ(read.run.camera_sigma, 0.0);
+  EXPECT_DOUBLE_EQ(read.run.prediction_sigma, 0.002);
+  EXPECT_DOUBLE_EQ(read.run.fusion_gate, 2.5);
+  c["run"] = {{"reobserve", "yes"}, {"match_tolerance", 0.0}, {"camera_sigma", -0.001}, {"fusion_gate", 0.0}};
   const auto problems = problems_of(c);
+  EXPECT_TRUE(mentions(problems, "/run/camera_sigma: must be in")) << ::testing::PrintToString(problems);
+  EXPECT_TRUE(mentions(problems, "/run/fusion_gate: must be in")) << ::testing::PrintToString(problems);
   EXPECT_TRUE(mentions(problems, "/run/reobserve: must be true or false")) << ::testing::PrintToString(problems);
   EXPECT_TRUE(mentions(problems, "/run/match_tolerance: must be in [0.001, 0.1]")) << ::testing::PrintToString(problems);
 }
@@ -347,4 +357,61 @@ TEST(TripActions, APlansActionsAreEveryTripAndHomeAfterEach) {
 }
 
 }  // namespace
+
+namespace {
+
+nlohmann::json square_object(const std::string& id, planner::Vec2 c, double side) {
+  const double h = side / 2;
+  return {{"id", id},
+          {"polygon", {{c.x - h, c.y - h}, {c.x + h, c.y - h}, {c.x + h, c.y + h}, {c.x - h, c.y + h}}},
+          {"height", 0.03}};
+}
+
+planner::Vec2 centroid_of(const nlohmann::json& object) {
+  planner::Vec2 sum{0.0, 0.0};
+  for (const nlohmann::json& v : object["polygon"]) sum += planner::Vec2{v[0].get<double>(), v[1].get<double>()};
+  return sum / static_cast<double>(object["polygon"].size());
+}
+
+}  // namespace
+
+TEST(GroupFusion, TheGroupMovesTowardWhereThePlanHasItAndTheRestStaysAsSeen) {
+  // a was pushed along +x (its prediction 3 mm right of where it is seen), b was not (the plan's
+  // image saw it 2 mm lower), c drifted 2 cm along its push, d is not in the group.
+  nlohmann::json objects = nlohmann::json::array({square_object("p1", {0.10, 0.10}, 0.03), square_object("p2", {0.20, 0.10}, 0.03),
+                                                  square_object("p3", {0.30, 0.10}, 0.03), square_object("p4", {0.40, 0.10}, 0.03)});
+  const std::vector<PredictedObject> group{{"a", {0.103, 0.10}, {0.05, 0.0}}, {"b", {0.20, 0.098}, {}}, {"c", {0.32, 0.10}, {0.05, 0.0}}};
+  const GroupMatch match = match_group(group, read_objects(objects), 0.025);
+  ASSERT_EQ(match.found.size(), 3u);
+  const GroupFusion fusion = fuse_group(objects, match, group, {0.003, 3.0}, 0.001);
+  EXPECT_EQ(fusion.fused, 2);
+  EXPECT_EQ(fusion.drifted, 1);
+  // Gains 0.003^2 / (0.003^2 + sigma^2): 0.9 along a push, 0.5 for an earlier image.
+  EXPECT_NEAR(centroid_of(objects[0]).x, 0.10 + 0.9 * 0.003, 1e-12);
+  EXPECT_NEAR(centroid_of(objects[1]).y, 0.10 - 0.5 * 0.002, 1e-12);
+  EXPECT_NEAR(centroid_of(objects[2]).x, 0.30, 1e-12);
+  EXPECT_NEAR(centroid_of(objects[3]).x, 0.40, 1e-12);
+  EXPECT_EQ(objects[0]["id"], "p1");
+  EXPECT_EQ(objects[0]["height"], 0.03);
+}
+
+TEST(GroupFusion, AnExactCameraLeavesTheImageAsItIs) {
+  nlohmann::json objects = nlohmann::json::array({square_object("p1", {0.10, 0.10}, 0.03)});
+  const nlohmann::json before = objects;
+  const std::vector<PredictedObject> group{{"a", {0.103, 0.10}, {0.05, 0.0}}};
+  const GroupFusion fusion = fuse_group(objects, match_group(group, read_objects(objects), 0.02), group, {0.0, 3.0}, 0.001);
+  EXPECT_EQ(fusion.fused, 0);
+  EXPECT_EQ(objects, before);
+}
+
+TEST(GroupFusion, AnObjectWithoutAPolygonIsNamed) {
+  nlohmann::json objects = nlohmann::json::array({square_object("p1", {0.10, 0.10}, 0.03), {{"id", "p2"}}});
+  try {
+    fuse_group(objects, {}, {}, {0.003, 3.0}, 0.001);
+    FAIL() << "no error";
+  } catch (const PlanFormatError& e) {
+    EXPECT_STREQ(e.what(), "/objects/1/polygon: not a polygon");
+  }
+}
+
 }  // namespace pushmog::cell

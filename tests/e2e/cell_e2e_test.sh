@@ -116,6 +116,10 @@ case $scenario in
           and all(.found[]; .distance <= 0.02))' "$REPORT"
     check "grasps after pushes are made as seen" jq -e -s '
       [.[] | select(.event == "grasp" and .as_seen)] | length > 0' "$REPORT"
+    # Each object found again is moved toward where the plan has it, or is beyond the gate.
+    check "found objects fused with the plan's prediction" jq -e -s '
+      all(.[] | select(.event == "reobserved"); .fusion_kept_as_seen or (.fused + .drifted == (.found | length)))
+      and ([.[] | select(.event == "reobserved") | .fused] | add > 0)' "$REPORT"
     summary
     ;;
   object-map)

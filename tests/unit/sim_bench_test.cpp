@@ -62,6 +62,61 @@ TEST(BenchClosedLoop, GatherGraspsThePairAsSeenAfterItsPush) {
   }
 }
 
+// With a noisy camera the table seen after the push is fused with the plan's prediction: the pair's
+// centroids the grasp is planned on lie nearer where physics left them than the image alone puts
+// them (the same noise draws with and without fusion: the observer's seed is the episode's).
+TEST(BenchClosedLoop, WithANoisyCameraTheGraspIsPlannedOnTheFusedTable) {
+  const planner::Scene scene = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.29, 0.23}, 0.03)});
+  double error[2] = {0.0, 0.0};
+  int grasps[2] = {0, 0};
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    for (const bool fuse : {false, true}) {
+      bench::EpisodeOptions options = episode_for(planner::Policy::gather);
+      options.noise = {0.003, 0.05};
+      options.noise_seed = seed;
+      options.fuse = fuse;
+      std::vector<planner::Vec2> truth;
+      const bench::EpisodeResult r = bench::run_episode(scene, options, [&](const bench::StepView& v) {
+        if (std::holds_alternative<planner::PushStep>(v.record.step)) {
+          truth.clear();
+          for (const planner::Object& o : sim::Observer({}, 0).observe(v.world).scene.objects) {
+            truth.push_back(o.polygon.centroid());
+          }
+          return;
+        }
+        if (!v.record.regrasped || truth.size() != 2) return;
+        for (std::size_t k = 0; k < v.observation.scene.objects.size(); ++k) {
+          const std::size_t w = v.observation.world_index[k];
+          error[fuse] += planner::norm(v.observation.scene.objects[k].polygon.centroid() - truth.at(w));
+          ++grasps[fuse];
+        }
+      });
+      if (fuse) {
+        EXPECT_GT(r.fused_positions + r.drifted_positions, 0) << "seed " << seed;
+      } else {
+        EXPECT_EQ(r.fused_positions + r.drifted_positions, 0) << "seed " << seed;
+      }
+    }
+  }
+  ASSERT_GT(grasps[false], 8);
+  ASSERT_EQ(grasps[false], grasps[true]);
+  EXPECT_LT(error[true], 0.75 * error[false]) << "mean error as seen " << 1000 * error[false] / grasps[false]
+                                              << " mm, fused " << 1000 * error[true] / grasps[true] << " mm";
+}
+
+TEST(BenchClosedLoop, AnExactCameraFusesNothingAndBadFusionOptionsAreRefused) {
+  const planner::Scene scene = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.29, 0.23}, 0.03)});
+  const bench::EpisodeResult r = bench::run_episode(scene, episode_for(planner::Policy::gather));
+  EXPECT_EQ(r.pushes, 1);
+  EXPECT_EQ(r.fused_positions + r.drifted_positions, 0);
+  bench::EpisodeOptions bad = episode_for(planner::Policy::gather);
+  bad.prediction_sigma = -0.001;
+  EXPECT_THROW(bench::run_episode(scene, bad), std::invalid_argument);
+  bad = episode_for(planner::Policy::gather);
+  bad.gate_sigmas = 0.0;
+  EXPECT_THROW(bench::run_episode(scene, bad), std::invalid_argument);
+}
+
 TEST(BenchClosedLoop, OneObjectIsLiftedAloneInOneTrip) {
   const planner::Scene scene = scene_of({square("a", {0.3, 0.2}, 0.03)});
   const bench::EpisodeResult r = bench::run_episode(scene, episode_for(planner::Policy::sog));

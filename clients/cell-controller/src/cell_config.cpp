@@ -273,6 +273,9 @@ void read_run(Section s, RunConfig& c) {
   s.integer("max_trips", c.max_trips, 0, 100000);
   s.boolean("reobserve", c.reobserve);
   s.number("match_tolerance", c.match_tolerance, 0.001, 0.1);
+  s.number("camera_sigma", c.camera_sigma, 0.0, 0.02);
+  s.number("prediction_sigma", c.prediction_sigma, 0.0, 0.02);
+  s.number("fusion_gate", c.fusion_gate, 0.5, 10.0);
   s.integer("arm_reconnects", c.arm_reconnects, 0, 100);
   s.seconds("reconnect_delay_s", c.reconnect_delay, 0.0, kHour);
   s.seconds("motion_timeout_margin_s", c.motion_timeout_margin, 0.0, kHour);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "pushmog/cell/group_fusion.hpp"
+
 namespace pushmog::cell {
 
 namespace {
@@ -226,7 +228,7 @@ void CellRun::settle(int on_table_now, bool in_gripper) {
 void CellRun::execute_trip(const PlanView& plan) {
   approach_z_ = approach_height(config_, plan);
   pending_ = PendingTrip{0, static_cast<int>(plan.objects.size()), 0, false, false};
-  std::map<std::string, planner::Vec2> pushed_to;  // where the plan has each pushed object now
+  std::map<std::string, PredictedObject> pushed_to;  // where the plan has each pushed object now
   for (const PlanStep& step : plan.first_trip()) {
     const auto start = devices_.clock.now();
     if (const auto* push = std::get_if<PushMove>(&step)) {
@@ -234,7 +236,7 @@ void CellRun::execute_trip(const PlanView& plan) {
         execute(a);
       }
       ++summary_.pushes;
-      pushed_to[push->object] = push->predicted_position;
+      pushed_to[push->object] = {push->object, push->predicted_position, push->end - push->start};
       report("push", {{"trip", current_trip()},
                       {"object", push->object},
                       {"start", {push->start.x, push->start.y}},
@@ -249,7 +251,7 @@ void CellRun::execute_trip(const PlanView& plan) {
       std::vector<PredictedObject> group;
       for (const std::string& id : grasp.objects) {
         const auto moved = pushed_to.find(id);
-        group.push_back({id, moved != pushed_to.end() ? moved->second : plan.object(id).centroid});
+        group.push_back(moved != pushed_to.end() ? moved->second : PredictedObject{id, plan.object(id).centroid, {}});
       }
       const std::optional<TripGrasp> seen = grasp_as_seen(grasp, group);
       if (!seen) {
@@ -276,15 +278,18 @@ std::optional<CellRun::TripGrasp> CellRun::grasp_as_seen(const GraspMove& planne
   struct Seen {
     SeenTable table;
     GroupMatch match;
+    GroupFusion fusion;
     std::optional<PlannedTable> grasps;
   };
   const Seen seen = retried([&] {
     const drivers::camera::Frame frame = capture();
     current_action_ = "re-observe";
     auto start = devices_.clock.now();
-    Seen out{devices_.planner.perceive(frame), {}, std::nullopt};
+    Seen out{devices_.planner.perceive(frame), {}, {}, std::nullopt};
     try {
       out.match = match_group(group, read_objects(out.table.objects), config_.run.match_tolerance);
+      out.fusion = fuse_group(out.table.objects, out.match, group,
+                              {config_.run.camera_sigma, config_.run.fusion_gate}, config_.run.prediction_sigma);
     } catch (const PlanFormatError& e) {
       throw CellFault(FaultKind::planner_refused, std::string("unreadable objects seen again: ") + e.what());
     }
@@ -325,6 +330,9 @@ std::optional<CellRun::TripGrasp> CellRun::grasp_as_seen(const GraspMove& planne
                         {"found", found},
                         {"missing", seen.match.missing},
                         {"tolerance", config_.run.match_tolerance},
+                        {"fused", seen.fusion.fused},
+                        {"drifted", seen.fusion.drifted},
+                        {"fusion_kept_as_seen", seen.fusion.kept_as_seen},
                         {"planned_expected", planned.expected_count},
                         {"seen_expected", seen_expected},
                         {"grasp", as_seen ? nlohmann::ordered_json(as_seen->objects) : nlohmann::ordered_json()},

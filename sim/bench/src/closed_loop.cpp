@@ -7,6 +7,7 @@
 
 #include "pushmog/planner/clustering.hpp"
 #include "pushmog/planner/policy.hpp"
+#include "pushmog/planner/position_fusion.hpp"
 #include "pushmog/planner/world.hpp"
 #include "pushmog/sim/actions.hpp"
 
@@ -45,6 +46,31 @@ std::vector<planner::ConvexPolygon> footprints(const sim::Observation& seen) {
   return out;
 }
 
+// The table seen again after a trip's pushes, fused with where the trip's plan put each object:
+// `predicted` (seen's indices) for the pushed ones, along `pushed_along` (their last push; zero for
+// an object not pushed), `seen` for the rest.
+sim::Observation fused(const sim::Observation& seen, const std::vector<planner::ConvexPolygon>& predicted,
+                       const std::vector<planner::Vec2>& pushed_along, sim::Observation again,
+                       const EpisodeOptions& options, EpisodeResult& result) {
+  std::vector<std::optional<planner::PositionPrior>> priors(again.scene.objects.size());
+  for (std::size_t j = 0; j < priors.size(); ++j) {
+    const auto at = std::find(seen.world_index.begin(), seen.world_index.end(), again.world_index[j]);
+    if (at == seen.world_index.end()) continue;
+    const auto i = static_cast<std::size_t>(at - seen.world_index.begin());
+    const double camera = options.noise.position;
+    priors[j] = pushed_along[i] == planner::Vec2{}
+                    ? planner::PositionPrior::isotropic(predicted[i].centroid(), camera)
+                    : planner::PositionPrior::after_push(predicted[i].centroid(), pushed_along[i],
+                                                         options.prediction_sigma, camera);
+  }
+  planner::FusedTable table = planner::fuse_positions(again.scene, priors, {options.noise.position, options.gate_sigmas});
+  result.fused_positions += table.fused;
+  result.drifted_positions += table.gated;
+  result.fusions_kept_as_seen += table.kept_as_seen ? 1 : 0;
+  again.scene = std::move(table.scene);
+  return again;
+}
+
 // The grasp of `grasp`'s targets planned again on a new observation, as the cell does once its
 // pushes are done: the targets' observed indices in `again`, and the grasps for them alone
 // (the first is executed). nullopt when none of the targets is on the table any more.
@@ -74,15 +100,17 @@ TripEnd execute_first_trip(sim::SimWorld& world, sim::Observer& observer, const 
                            EpisodeResult& result, const StepCallback& on_step) {
   const int trip = result.trips + 1;
   std::vector<planner::ConvexPolygon> predicted = footprints(seen);
+  std::vector<planner::Vec2> pushed_along(predicted.size());
   bool pushed = false;
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
     StepRecord record{trip, static_cast<int>(k), {}, {}, {}, false, {}};
     const std::vector<planner::ConvexPolygon> planned_against = predicted;
     bool trip_done = false;
     if (const auto* grasp = std::get_if<planner::GraspStep>(&plan.steps[k]); grasp && pushed && options.reobserve) {
-      const sim::Observation again = observer.observe(world);
+      sim::Observation again = observer.observe(world);
       result.observation_overlaps += again.overlaps_resolved;
       result.largest_observation_overlap = std::max(result.largest_observation_overlap, again.largest_overlap);
+      if (options.fuse) again = fused(seen, predicted, pushed_along, std::move(again), options, result);
       if (const auto replanned = regrasp(*grasp, seen, again, options.plan)) {
         const auto& first = std::get<planner::GraspStep>(replanned->steps.front());
         if (options.replan && may_replan && first.expected_count < grasp->expected_count) {
@@ -112,6 +140,7 @@ TripEnd execute_first_trip(sim::SimWorld& world, sim::Observer& observer, const 
       result.disturbed += static_cast<int>(report.disturbed.size());
       record.step = *push;
       record.outcome = std::move(report);
+      pushed_along.at(static_cast<std::size_t>(push->object)) = push->end - push->start;
       const planner::ConvexPolygon& before = predicted.at(static_cast<std::size_t>(push->object));
       predicted.at(static_cast<std::size_t>(push->object)) =
           before.rotated(push->object_pose_after.yaw, before.centroid())
@@ -141,6 +170,12 @@ TripEnd execute_first_trip(sim::SimWorld& world, sim::Observer& observer, const 
 EpisodeResult run_episode(const planner::Scene& scene, const EpisodeOptions& options, const StepCallback& on_step) {
   options.plan.validate();
   if (options.max_trips < 0) throw std::invalid_argument("max_trips: must be >= 0 (0: three per object)");
+  if (!std::isfinite(options.prediction_sigma) || options.prediction_sigma < 0.0) {
+    throw std::invalid_argument("prediction_sigma: must be a non-negative number (m)");
+  }
+  if (!std::isfinite(options.gate_sigmas) || options.gate_sigmas <= 0.0) {
+    throw std::invalid_argument("gate_sigmas: must be a positive number");
+  }
   EpisodeResult result;
   result.objects = static_cast<int>(scene.objects.size());
   for (const planner::Object& o : scene.objects) result.object_ids.push_back(o.id);

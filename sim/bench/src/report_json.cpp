@@ -173,6 +173,9 @@ Json scene_json(const SceneResult& s, std::uint64_t run_seed, const CycleTimeMod
   if (e.end == EpisodeEnd::error) j["error"] = e.error;
   j["plans"] = e.plans;
   j["replans"] = e.replans;
+  j["fused_positions"] = e.fused_positions;
+  j["drifted_positions"] = e.drifted_positions;
+  j["fusions_kept_as_seen"] = e.fusions_kept_as_seen;
   j["observation_overlaps"] = e.observation_overlaps;
   j["largest_observation_overlap"] = rounded(e.largest_observation_overlap);
   j["simulated_seconds"] = rounded(e.simulated_seconds);
@@ -230,6 +233,11 @@ nlohmann::ordered_json run_to_json(const RunSettings& settings, const std::vecto
                    {"objects", settings.objects},
                    {"noise_sets", noise_sets_json(settings.noise_sets)},
                    {"max_trips", o.max_trips},
+                   {"closed_loop", {{"reobserve", o.reobserve},
+                                    {"replan", o.replan},
+                                    {"fuse", o.fuse},
+                                    {"prediction_sigma", o.prediction_sigma},
+                                    {"gate_sigmas", o.gate_sigmas}}},
                    {"disturbance", {{"displacement", o.thresholds.displacement}, {"rotation", o.thresholds.rotation}}},
                    {"cycle_time", {{"transit_speed", settings.cycle.transit_speed},
                                    {"approach_speed", settings.cycle.approach_speed},

@@ -139,6 +139,13 @@ struct RunConfig {
   // the pushes should have left it (m): below the centroid spacing of two touching objects of the
   // standard set (d* of 26 mm and more), above what a push in physics and perception add (a few mm).
   double match_tolerance = 0.02;
+  // The group found again is fused with where the plan has it (planner::fuse_positions): the
+  // camera's error from one image to the next (m, per coordinate; 0 plans on the image alone),
+  // the error of a push's predicted position, and the gate in combined errors beyond which an
+  // object has moved and is taken as seen.
+  double camera_sigma = 0.001;
+  double prediction_sigma = 0.001;
+  double fusion_gate = 3.0;
   int arm_reconnects = 3;
   std::chrono::milliseconds reconnect_delay{1000};
   // A move may take this much longer than its trapezoid before it counts as stuck.

@@ -15,6 +15,7 @@ namespace pushmog::cell {
 struct PredictedObject {
   std::string id;           // in the plan's image
   planner::Vec2 centroid;   // where the plan has it now
+  planner::Vec2 pushed_along;  // the trip's last push of it (zero: not pushed; `centroid` is where it was seen)
 };
 
 struct FoundObject {

@@ -38,6 +38,14 @@ struct EpisodeOptions {
   // trip's plan meant to, plan the table afresh once (its first step may push the group
   // together again) instead of grasping what can be taken.
   bool replan = true;
+  // With reobserve: the table seen again is fused with what the trip's plan expected
+  // (planner::fuse_positions), the camera's error taken as `noise.position`: a pushed object's
+  // prior is its predicted position, known to `prediction_sigma` along its last push and to the
+  // camera's error across it (where the push was planned from); any other's is where it was seen
+  // before. false plans the grasp on the image alone.
+  bool fuse = true;
+  double prediction_sigma = 0.001;  // m; the bench's clean pushes land within 0.6 mm of it (median)
+  double gate_sigmas = 3.0;
   sim::DisturbanceThresholds thresholds;
 };
 
@@ -76,6 +84,10 @@ struct EpisodeResult {
   // Trips whose grasp, planned again after their pushes, would have taken fewer objects than
   // planned: the table was planned afresh instead (at most once a trip).
   int replans = 0;
+  // Re-observations: objects moved toward their prior, and objects found beyond the gate (drift).
+  int fused_positions = 0;
+  int drifted_positions = 0;
+  int fusions_kept_as_seen = 0;  // re-observations whose fused footprints could not be separated
   // Observed footprints that overlapped and were moved apart for the planner (see Observer).
   int observation_overlaps = 0;
   double largest_observation_overlap = 0.0;  // m
