@@ -184,7 +184,7 @@ TEST(MatchGroup, ObjectsNearWhereTheyShouldBeAreFoundAndTheGoneAreMissing) {
       }
     }
     std::vector<PredictedObject> group;
-    for (std::size_t i = 0; i < 4; ++i) group.push_back({named("o", i), truth[i]});
+    for (std::size_t i = 0; i < 4; ++i) group.push_back({named("o", i), truth[i], {}});
     std::vector<planner::Vec2> centroids;
     std::vector<std::string> expected_missing;
     std::vector<std::size_t> seen_index(truth.size(), 0);
@@ -214,7 +214,7 @@ TEST(MatchGroup, ObjectsNearWhereTheyShouldBeAreFoundAndTheGoneAreMissing) {
 TEST(MatchGroup, TheNearestPairsAreTakenFirstAndEachSeenObjectOnce) {
   // b lies 5 mm from where a seen object is, a 15 mm from it: b takes it, a is missing (taking
   // the group in order would have given it to a, and left b without).
-  const GroupMatch match = match_group({{"a", {0.0, 0.0}}, {"b", {0.02, 0.0}}}, seen_at({{0.015, 0.0}}), 0.02);
+  const GroupMatch match = match_group({{"a", {0.0, 0.0}, {}}, {"b", {0.02, 0.0}, {}}}, seen_at({{0.015, 0.0}}), 0.02);
   ASSERT_EQ(match.found.size(), 1u);
   EXPECT_EQ(match.found[0].id, "b");
   EXPECT_EQ(match.found[0].seen_id, "p1");
@@ -223,10 +223,10 @@ TEST(MatchGroup, TheNearestPairsAreTakenFirstAndEachSeenObjectOnce) {
 }
 
 TEST(MatchGroup, NothingBeyondTheToleranceIsFound) {
-  const GroupMatch match = match_group({{"a", {0.1, 0.1}}}, seen_at({{0.1201, 0.1}}), 0.02);
+  const GroupMatch match = match_group({{"a", {0.1, 0.1}, {}}}, seen_at({{0.1201, 0.1}}), 0.02);
   EXPECT_TRUE(match.found.empty());
   EXPECT_EQ(match.missing, std::vector<std::string>{"a"});
-  EXPECT_EQ(match_group({{"a", {0.1, 0.1}}}, seen_at({{0.1199, 0.1}}), 0.02).found.size(), 1u);
+  EXPECT_EQ(match_group({{"a", {0.1, 0.1}, {}}}, seen_at({{0.1199, 0.1}}), 0.02).found.size(), 1u);
   EXPECT_THROW(match_group({}, {}, 0.0), std::invalid_argument);
 }
 
