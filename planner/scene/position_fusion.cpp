@@ -1,10 +1,10 @@
 #include "pushmog/planner/position_fusion.hpp"
 
-#include "pushmog/planner/footprint_separation.hpp"
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "pushmog/planner/footprint_separation.hpp"
 
 namespace pushmog::planner {
 

@@ -110,7 +110,7 @@ TEST(PositionFusion, PriorsPilingObjectsOnOnePlaceGiveAValidTableOrTheTableAsSee
     std::vector<pushmog::planner::ObjectSpec> specs;
     Priors priors;
     for (int k = 0; k < n; ++k) {
-      specs.push_back(square("o" + std::to_string(k), {0.03 + 0.033 * k, 0.2}, 0.03));
+      specs.push_back(square(std::string("o").append(std::to_string(k)), {0.03 + 0.033 * k, 0.2}, 0.03));
       priors.push_back(PositionPrior::isotropic({0.03 + 0.0165 * n, 0.2}, 0.0));
     }
     const Scene seen = scene_of(specs, {{0.0, 0.0}, {1.0, 0.4}});
@@ -170,7 +170,7 @@ TEST(PositionFusion, OverSeededTablesTheFusedPositionsAreCloserToTheTruth) {
       for (int j = 0; j < 3; ++j) {
         const Vec2 at{0.06 + 0.1 * i + place(rng), 0.06 + 0.1 * j + place(rng)};
         const Vec2 seen_at{at.x + camera(rng), at.y + camera(rng)};
-        specs.push_back(square("o" + std::to_string(specs.size()), seen_at, side(rng)));
+        specs.push_back(square(std::string("o").append(std::to_string(specs.size())), seen_at, side(rng)));
         const bool drift = drifted(rng);
         const Vec2 expected = drift ? at + Vec2{0.03, 0.0} : Vec2{at.x + prediction(rng), at.y + prediction(rng)};
         priors.push_back(PositionPrior::isotropic(expected, 0.001));

@@ -117,6 +117,36 @@ TEST(BenchClosedLoop, AnExactCameraFusesNothingAndBadFusionOptionsAreRefused) {
   EXPECT_THROW(bench::run_episode(scene, bad), std::invalid_argument);
 }
 
+// A camera 6 mm and 0.1 rad off, its images not fused, makes the pair's grasp as seen fail now and
+// then: each such trip is planned afresh once, and the record names the plan's targets with how
+// far the image put them from their prediction.
+TEST(BenchClosedLoop, EveryReplanIsRecordedWithItsTargets) {
+  const planner::Scene scene = scene_of({square("a", {0.2, 0.2}, 0.03), square("b", {0.29, 0.23}, 0.03)});
+  int replanned = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    bench::EpisodeOptions options = episode_for(planner::Policy::gather);
+    options.noise = {0.006, 0.1};
+    options.fuse = false;
+    options.noise_seed = seed;
+    const bench::EpisodeResult r = bench::run_episode(scene, options);
+    ASSERT_EQ(r.replan_records.size(), static_cast<std::size_t>(r.replans)) << "seed " << seed;
+    replanned += r.replans;
+    for (const bench::ReplanRecord& record : r.replan_records) {
+      EXPECT_GE(record.trip, 1);
+      EXPECT_EQ(record.planned_expected, 2);
+      EXPECT_LT(record.seen_expected, 2);
+      ASSERT_EQ(record.targets.size(), 2u);
+      for (const bench::ReplanRecord::Target& t : record.targets) {
+        EXPECT_TRUE(t.id == "a" || t.id == "b") << t.id;
+        EXPECT_DOUBLE_EQ(t.fused_offset, t.seen_offset);
+        EXPECT_GT(t.seen_offset, 0.0);
+        EXPECT_LT(t.seen_offset, 0.05);
+      }
+    }
+  }
+  EXPECT_GT(replanned, 0);
+}
+
 TEST(BenchClosedLoop, OneObjectIsLiftedAloneInOneTrip) {
   const planner::Scene scene = scene_of({square("a", {0.3, 0.2}, 0.03)});
   const bench::EpisodeResult r = bench::run_episode(scene, episode_for(planner::Policy::sog));
@@ -189,6 +219,7 @@ TEST(BenchRun, IsDeterministicForASeed) {
   drop_wall_clock(second);
   EXPECT_EQ(first.dump(), second.dump());
   EXPECT_GT(first["policies"][0]["scenes"][0]["trips"].get<int>(), 0);
+  EXPECT_TRUE(first["policies"][0]["scenes"][0]["replan_records"].is_array());
 }
 
 // Property over 200 scene seeds: every draw lies in its range, the same seed draws the same

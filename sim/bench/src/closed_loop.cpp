@@ -71,6 +71,22 @@ sim::Observation fused(const sim::Observation& seen, const std::vector<planner::
   return again;
 }
 
+ReplanRecord replan_record(int trip, const planner::GraspStep& planned, int seen_expected, const sim::Observation& seen,
+                           const std::vector<planner::ConvexPolygon>& predicted, const sim::Observation& image,
+                           const sim::Observation& fused_table, const std::vector<std::string>& ids) {
+  ReplanRecord r{trip, planned.expected_count, seen_expected, {}};
+  for (const int k : planned.objects) {
+    const std::size_t w = seen.world_index.at(static_cast<std::size_t>(k));
+    const auto at = std::find(image.world_index.begin(), image.world_index.end(), w);
+    if (at == image.world_index.end()) continue;
+    const auto j = static_cast<std::size_t>(at - image.world_index.begin());
+    const planner::Vec2 expected = predicted.at(static_cast<std::size_t>(k)).centroid();
+    r.targets.push_back({ids.at(w), planner::norm(image.scene.objects[j].polygon.centroid() - expected),
+                         planner::norm(fused_table.scene.objects[j].polygon.centroid() - expected)});
+  }
+  return r;
+}
+
 // The grasp of `grasp`'s targets planned again on a new observation, as the cell does once its
 // pushes are done: the targets' observed indices in `again`, and the grasps for them alone
 // (the first is executed). nullopt when none of the targets is on the table any more.
@@ -107,14 +123,16 @@ TripEnd execute_first_trip(sim::SimWorld& world, sim::Observer& observer, const 
     const std::vector<planner::ConvexPolygon> planned_against = predicted;
     bool trip_done = false;
     if (const auto* grasp = std::get_if<planner::GraspStep>(&plan.steps[k]); grasp && pushed && options.reobserve) {
-      sim::Observation again = observer.observe(world);
-      result.observation_overlaps += again.overlaps_resolved;
-      result.largest_observation_overlap = std::max(result.largest_observation_overlap, again.largest_overlap);
-      if (options.fuse) again = fused(seen, predicted, pushed_along, std::move(again), options, result);
+      const sim::Observation image = observer.observe(world);
+      result.observation_overlaps += image.overlaps_resolved;
+      result.largest_observation_overlap = std::max(result.largest_observation_overlap, image.largest_overlap);
+      const sim::Observation again = options.fuse ? fused(seen, predicted, pushed_along, image, options, result) : image;
       if (const auto replanned = regrasp(*grasp, seen, again, options.plan)) {
         const auto& first = std::get<planner::GraspStep>(replanned->steps.front());
         if (options.replan && may_replan && first.expected_count < grasp->expected_count) {
           ++result.replans;
+          result.replan_records.push_back(replan_record(trip, *grasp, first.expected_count, seen, predicted, image,
+                                                        again, result.object_ids));
           return TripEnd::replan;
         }
         sim::GraspReport report = sim::execute_grasp(world, again, first, options.thresholds);

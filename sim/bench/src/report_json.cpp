@@ -173,6 +173,18 @@ Json scene_json(const SceneResult& s, std::uint64_t run_seed, const CycleTimeMod
   if (e.end == EpisodeEnd::error) j["error"] = e.error;
   j["plans"] = e.plans;
   j["replans"] = e.replans;
+  Json replans = Json::array();
+  for (const ReplanRecord& r : e.replan_records) {
+    Json targets = Json::array();
+    for (const ReplanRecord::Target& t : r.targets) {
+      targets.push_back({{"object", t.id}, {"seen_offset", rounded(t.seen_offset)}, {"fused_offset", rounded(t.fused_offset)}});
+    }
+    replans.push_back({{"trip", r.trip},
+                       {"planned_expected", r.planned_expected},
+                       {"seen_expected", r.seen_expected},
+                       {"targets", std::move(targets)}});
+  }
+  j["replan_records"] = std::move(replans);
   j["fused_positions"] = e.fused_positions;
   j["drifted_positions"] = e.drifted_positions;
   j["fusions_kept_as_seen"] = e.fusions_kept_as_seen;

@@ -7,8 +7,8 @@
 // fits" (a second push, or a fresh plan); planning on the prediction alone misses an object the
 // push turned or let slide. Fusing the two keeps what each knows: every object's observed
 // centroid moves toward its prior by the Kalman gain of the two Gaussians' product, when the two
-// agree within a gate (Mahalanobis); beyond it the object has moved (drift) and stays as seen. Footprint
-// shapes and orientations stay as seen: a push's turn is its least predictable part.
+// agree within a gate (Mahalanobis); beyond it the object has moved (drift) and stays as seen.
+// Footprint shapes and orientations stay as seen: a push's turn is its least predictable part.
 //
 // Pure function over value types; deterministic.
 #pragma once
@@ -51,9 +51,8 @@ struct FusedTable {
 // `priors[k]` is object k's of `observed` (nullopt: nothing known before). Moves that make
 // footprints overlap (two objects pressed together, each estimated with its own error) are
 // resolved as an observation's are, half each way along the shallowest axis, so the result is a
-// valid scene whenever `observed` is. Throws
-// std::invalid_argument when the sizes differ or a prior is not finite or its covariance not positive
-// semi-definite.
+// valid scene whenever `observed` is. Throws std::invalid_argument when the sizes differ or a
+// prior is not finite or its covariance not positive semi-definite.
 FusedTable fuse_positions(const Scene& observed, std::span<const std::optional<PositionPrior>> priors,
                           const FusionParams& params);
 

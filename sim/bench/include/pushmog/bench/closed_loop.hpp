@@ -72,6 +72,20 @@ enum class EpisodeEnd {
   error,       // the simulation or the observation failed; see EpisodeResult::error
 };
 
+// A trip whose grasp, planned on the table seen again, would have taken fewer objects than its
+// plan's: the evidence of why, per target of the plan's grasp.
+struct ReplanRecord {
+  struct Target {
+    std::string id;
+    double seen_offset = 0.0;   // m, the image's centroid from the plan's prediction
+    double fused_offset = 0.0;  // m, the fused centroid's (equal to seen_offset: drifted, or no fusion)
+  };
+  int trip = 0;  // 1-based, the trip that was planned afresh
+  int planned_expected = 0;
+  int seen_expected = 0;
+  std::vector<Target> targets;  // the plan's, in its order; one not seen again is left out
+};
+
 struct EpisodeResult {
   std::vector<std::string> object_ids;  // by world index
   int objects = 0;
@@ -84,6 +98,7 @@ struct EpisodeResult {
   // Trips whose grasp, planned again after their pushes, would have taken fewer objects than
   // planned: the table was planned afresh instead (at most once a trip).
   int replans = 0;
+  std::vector<ReplanRecord> replan_records;
   // Re-observations: objects moved toward their prior, and objects found beyond the gate (drift).
   int fused_positions = 0;
   int drifted_positions = 0;
