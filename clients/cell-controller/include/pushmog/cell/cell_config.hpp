@@ -141,8 +141,8 @@ struct RunConfig {
   double match_tolerance = 0.02;
   // The group found again is fused with where the plan has it (planner::fuse_positions): the
   // camera's error from one image to the next (m, per coordinate; 0 plans on the image alone),
-  // the error of a push's predicted position, and the gate in combined errors beyond which an
-  // object has moved and is taken as seen.
+  // the error of a push's predicted position along the push, and the gate (a Mahalanobis
+  // distance) beyond which an object has moved and is taken as seen.
   double camera_sigma = 0.001;
   double prediction_sigma = 0.001;
   double fusion_gate = 3.0;

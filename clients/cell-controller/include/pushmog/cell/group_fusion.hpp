@@ -19,8 +19,9 @@ struct GroupFusion {
 // `objects` is the new image's object array (perception's answer: id, polygon, height); each
 // found object's polygon is translated in place. The prior of a pushed member is its predicted
 // position, known to `prediction_sigma` (m) along its push and as well as the camera sees across
-// it; of any other, where the plan's image saw it, known as well as the camera sees. Objects not in the group stay as seen. PlanFormatError for an
-// object array perception should not have given.
+// it; of any other, where the plan's image saw it, known as well as the camera sees. Objects not
+// in the group stay as seen, unless a fused neighbour had to be separated from them.
+// PlanFormatError for an object array perception should not have given.
 GroupFusion fuse_group(nlohmann::json& objects, const GroupMatch& match, const std::vector<PredictedObject>& group,
                        const planner::FusionParams& camera, double prediction_sigma);
 

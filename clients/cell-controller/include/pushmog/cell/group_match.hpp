@@ -15,7 +15,9 @@ namespace pushmog::cell {
 struct PredictedObject {
   std::string id;           // in the plan's image
   planner::Vec2 centroid;   // where the plan has it now
-  planner::Vec2 pushed_along;  // the trip's last push of it (zero: not pushed; `centroid` is where it was seen)
+  // The trip's last push of it, end minus start; zero when not pushed (then `centroid` is where
+  // the plan's image saw it).
+  planner::Vec2 pushed_along;
 };
 
 struct FoundObject {
