@@ -176,14 +176,16 @@ struct Planner {
           progressed = true;
           continue;
         }
-        auto layout = lay_out_pair(world, pair.anchor, pair.mover, d_star, options);
-        if (!layout) layout = lay_out_pair(world, pair.mover, pair.anchor, d_star, options);
         // Worth its pushes when the trip it saves, as likely as the lift predictor says, takes longer
-        // (two pushes may not be), and worth a grasp of the two at all.
-        if (layout && (layout->lift_probability * options.gather.trip_seconds <= layout->seconds ||
-                       !worth_a_pair_grasp(layout->lift_probability))) {
-          layout.reset();
-        }
+        // (two pushes may not be), and worth a grasp of the two at all. The other way round is tried
+        // when this one is not: one way may need two pushes where the other needs one.
+        const auto worth = [&](const std::optional<PairLayout>& l) {
+          return l && l->lift_probability * options.gather.trip_seconds > l->seconds &&
+                 worth_a_pair_grasp(l->lift_probability);
+        };
+        auto layout = lay_out_pair(world, pair.anchor, pair.mover, d_star, options);
+        if (!worth(layout)) layout = lay_out_pair(world, pair.mover, pair.anchor, d_star, options);
+        if (!worth(layout)) layout.reset();
         if (!layout) {
           blocked.emplace_back(std::min(pair.anchor, pair.mover), std::max(pair.anchor, pair.mover));
           continue;

@@ -152,9 +152,13 @@ TEST(LayOutPair, AMoverThePadsCannotTakeTowardItsPartnerGoesThereInTwoPushes) {
   ASSERT_TRUE(layout);
   ASSERT_EQ(layout->pushes.size(), 2u);
   EXPECT_NEAR(norm(layout->pushes[1].object_pose_after.position - layout->geometry.meeting), 0.0, 1e-9);
-  // Two pushes take longer than the trip the pair saves with the bench's times; with pushes half
-  // as dear the plan makes them.
-  EXPECT_EQ(make_plan(scene, o).metrics.trips, 2);
+  // Two pushes take longer than the trip the pair saves with the bench's times: the plan gathers
+  // the pair the other way round, the square pushed once against the triangle. With pushes half
+  // as dear the two pushes are worth it, and the plan makes them.
+  const Plan dear = make_plan(scene, o);
+  EXPECT_EQ(dear.metrics.trips, 1);
+  EXPECT_EQ(dear.metrics.pushes, 1);
+  EXPECT_EQ(std::get<PushStep>(dear.steps.front()).object, 0);
   PlanOptions cheap = o;
   cheap.gather.push_base_seconds = 3.0;
   const Plan plan = make_plan(scene, cheap);
@@ -251,6 +255,38 @@ TEST(GatherPolicy, ARowOfSquaresIsTakenInPairs) {
   EXPECT_EQ(plan.metrics.pushes, 3);
   EXPECT_DOUBLE_EQ(plan.metrics.expected_opt, 2.0);
   EXPECT_EQ(plan_clusters(scene, o).size(), 3u);
+}
+
+// Two objects of the standard set as a bench scene placed them (seed 11, scene 2, s10 and s18).
+// Gathered with the first as anchor the mover needs two pushes, dearer than the trip they save;
+// the other way round one push does: the plan is that push and one grasp of both, not two
+// single grasps.
+TEST(GatherPolicy, ThePairIsLaidOutTheOtherWayRoundWhenTheFirstWayIsNotWorthIt) {
+  const Scene scene = scene_of(
+      {{"s10", {{0.537470, 0.049877}, {0.579583, 0.061251}, {0.568428, 0.090452}, {0.537644, 0.088251}}, 0.0365},
+       {"s18",
+        {{0.636948, 0.069005}, {0.639515, 0.060131}, {0.660605, 0.050663}, {0.668245, 0.065691}, {0.653987, 0.084701},
+         {0.640812, 0.075449}},
+        0.0336}},
+      {{0.0, 0.0}, {0.701, 0.501}});
+  const PlanOptions o = gather_options();
+  std::vector<double> d_star = minimum_grasp_diameters(scene);
+  World world(scene);
+  const auto first_way = lay_out_pair(world, 0, 1, d_star, o);
+  ASSERT_TRUE(first_way);
+  EXPECT_EQ(first_way->pushes.size(), 2u);
+  EXPECT_LE(first_way->lift_probability * o.gather.trip_seconds, first_way->seconds);
+  const auto other_way = lay_out_pair(world, 1, 0, d_star, o);
+  ASSERT_TRUE(other_way);
+  EXPECT_EQ(other_way->pushes.size(), 1u);
+
+  const Plan plan = make_plan(scene, o);
+  const auto bad = plan_violations(scene, o, plan);
+  ASSERT_TRUE(bad.empty()) << bad.front();
+  EXPECT_EQ(plan.metrics.trips, 1);
+  EXPECT_EQ(plan.metrics.pushes, 1);
+  ASSERT_EQ(plan.steps.size(), 2u);
+  EXPECT_EQ(std::get<PushStep>(plan.steps[0]).object, 0);
 }
 
 TEST(GatherPolicy, AnInterruptStopsIt) {
