@@ -270,7 +270,7 @@ TEST(GatherPolicy, ThePairIsLaidOutTheOtherWayRoundWhenTheFirstWayIsNotWorthIt) 
         0.0336}},
       {{0.0, 0.0}, {0.701, 0.501}});
   const PlanOptions o = gather_options();
-  std::vector<double> d_star = minimum_grasp_diameters(scene);
+  const std::vector<double> d_star = minimum_grasp_diameters(scene);
   World world(scene);
   const auto first_way = lay_out_pair(world, 0, 1, d_star, o);
   ASSERT_TRUE(first_way);
