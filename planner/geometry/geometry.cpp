@@ -32,6 +32,12 @@ std::string_view to_string(PolygonDefect defect) {
   return "unknown";
 }
 
+Aabb Aabb::of(std::span<const Vec2> points) {
+  Aabb box;
+  for (const Vec2 p : points) box.expand(p);
+  return box;
+}
+
 void Aabb::expand(Vec2 p) {
   min.x = std::min(min.x, p.x);
   min.y = std::min(min.y, p.y);
@@ -112,7 +118,7 @@ ConvexPolygon::ConvexPolygon(std::vector<Vec2> ccw_vertices) : vertices_(std::mo
   }
   area_ = 0.5 * twice_area;
   centroid_ = origin + acc / (3.0 * twice_area);
-  for (const Vec2& p : vertices_) bounds_.expand(p);
+  bounds_ = Aabb::of(vertices_);
 }
 
 ConvexPolygon ConvexPolygon::from_points(std::span<const Vec2> points) {

@@ -39,12 +39,6 @@ void translate(std::vector<Vec2>& polygon, Vec2 offset) {
   for (Vec2& v : polygon) v += offset;
 }
 
-Aabb bounds(const std::vector<Vec2>& polygon) {
-  Aabb box;
-  for (const Vec2 v : polygon) box.expand(v);
-  return box;
-}
-
 }  // namespace
 
 Separation separate_footprints(std::vector<std::vector<Vec2>>& footprints, double gap) {
@@ -53,7 +47,7 @@ Separation separate_footprints(std::vector<std::vector<Vec2>>& footprints, doubl
     bool moved = false;
     for (std::size_t i = 0; i < footprints.size(); ++i) {
       for (std::size_t j = i + 1; j < footprints.size(); ++j) {
-        if (!bounds(footprints[i]).intersects(bounds(footprints[j]))) continue;
+        if (!Aabb::of(footprints[i]).intersects(Aabb::of(footprints[j]))) continue;
         const std::optional<Penetration> p = penetration(footprints[i], footprints[j]);
         if (!p) continue;
         const double half = 0.5 * (p->depth + gap);

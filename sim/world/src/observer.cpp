@@ -32,12 +32,6 @@ std::vector<Vec2> merge_close_corners(const std::vector<Vec2>& hull) {
   return kept.size() >= 3 ? kept : hull;
 }
 
-planner::Aabb bounds(const std::vector<Vec2>& polygon) {
-  planner::Aabb box;
-  for (const Vec2 v : polygon) box.expand(v);
-  return box;
-}
-
 }  // namespace
 
 Observer::Observer(ObservationNoise noise, std::uint64_t seed) : noise_(noise), random_(seed) {}
@@ -75,7 +69,7 @@ Observation Observer::observe(const SimWorld& world) {
   planner::Workspace workspace = world.workspace();
   std::vector<planner::ObjectSpec> specs;
   for (std::size_t k = 0; k < footprints.size(); ++k) {
-    const planner::Aabb box = bounds(footprints[k]).inflated(kWorkspaceMargin);
+    const planner::Aabb box = planner::Aabb::of(footprints[k]).inflated(kWorkspaceMargin);
     if (box.min.x < workspace.min.x || box.min.y < workspace.min.y || box.max.x > workspace.max.x ||
         box.max.y > workspace.max.y) {
       workspace.min = {std::min(workspace.min.x, box.min.x), std::min(workspace.min.y, box.min.y)};

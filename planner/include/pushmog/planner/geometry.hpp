@@ -53,6 +53,7 @@ struct Aabb {
   Vec2 min{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   Vec2 max{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
 
+  static Aabb of(std::span<const Vec2> points);  // the smallest box holding them all
   void expand(Vec2 p);
   void expand(const Aabb& o);
   Aabb inflated(double margin) const;
