@@ -46,24 +46,30 @@ std::vector<planner::ConvexPolygon> footprints(const sim::Observation& seen) {
   return out;
 }
 
+// Where world object `world` is in `seen` (nullopt: not on the table when it was observed).
+std::optional<std::size_t> observed_index(const sim::Observation& seen, std::size_t world) {
+  const auto at = std::find(seen.world_index.begin(), seen.world_index.end(), world);
+  if (at == seen.world_index.end()) return std::nullopt;
+  return static_cast<std::size_t>(at - seen.world_index.begin());
+}
+
 // The table seen again after a trip's pushes, fused with where the trip's plan put each object:
 // `predicted` (seen's indices) for the pushed ones, along `pushed_along` (their last push; zero for
 // an object not pushed), `seen` for the rest.
 sim::Observation fused(const sim::Observation& seen, const std::vector<planner::ConvexPolygon>& predicted,
                        const std::vector<planner::Vec2>& pushed_along, sim::Observation again,
                        const EpisodeOptions& options, EpisodeResult& result) {
+  const double camera = options.noise.position;
   std::vector<std::optional<planner::PositionPrior>> priors(again.scene.objects.size());
   for (std::size_t j = 0; j < priors.size(); ++j) {
-    const auto at = std::find(seen.world_index.begin(), seen.world_index.end(), again.world_index[j]);
-    if (at == seen.world_index.end()) continue;
-    const auto i = static_cast<std::size_t>(at - seen.world_index.begin());
-    const double camera = options.noise.position;
-    priors[j] = pushed_along[i] == planner::Vec2{}
-                    ? planner::PositionPrior::isotropic(predicted[i].centroid(), camera)
-                    : planner::PositionPrior::after_push(predicted[i].centroid(), pushed_along[i],
+    const auto i = observed_index(seen, again.world_index[j]);
+    if (!i) continue;
+    priors[j] = pushed_along[*i] == planner::Vec2{}
+                    ? planner::PositionPrior::isotropic(predicted[*i].centroid(), camera)
+                    : planner::PositionPrior::after_push(predicted[*i].centroid(), pushed_along[*i],
                                                          options.prediction_sigma, camera);
   }
-  planner::FusedTable table = planner::fuse_positions(again.scene, priors, {options.noise.position, options.gate_sigmas});
+  planner::FusedTable table = planner::fuse_positions(again.scene, priors, {camera, options.gate_sigmas});
   result.fused_positions += table.fused;
   result.drifted_positions += table.gated;
   result.fusions_kept_as_seen += table.kept_as_seen ? 1 : 0;
@@ -77,12 +83,11 @@ ReplanRecord replan_record(int trip, const planner::GraspStep& planned, int seen
   ReplanRecord r{trip, planned.expected_count, seen_expected, {}};
   for (const int k : planned.objects) {
     const std::size_t w = seen.world_index.at(static_cast<std::size_t>(k));
-    const auto at = std::find(image.world_index.begin(), image.world_index.end(), w);
-    if (at == image.world_index.end()) continue;
-    const auto j = static_cast<std::size_t>(at - image.world_index.begin());
+    const auto j = observed_index(image, w);
+    if (!j) continue;
     const planner::Vec2 expected = predicted.at(static_cast<std::size_t>(k)).centroid();
-    r.targets.push_back({ids.at(w), planner::norm(image.scene.objects[j].polygon.centroid() - expected),
-                         planner::norm(fused_table.scene.objects[j].polygon.centroid() - expected)});
+    r.targets.push_back({ids.at(w), planner::norm(image.scene.objects[*j].polygon.centroid() - expected),
+                         planner::norm(fused_table.scene.objects[*j].polygon.centroid() - expected)});
   }
   return r;
 }
@@ -94,9 +99,8 @@ std::optional<planner::Plan> regrasp(const planner::GraspStep& grasp, const sim:
                                      const sim::Observation& again, const planner::PlanOptions& options) {
   std::vector<int> group;
   for (const int k : grasp.objects) {
-    const std::size_t w = seen.world_index.at(static_cast<std::size_t>(k));
-    const auto at = std::find(again.world_index.begin(), again.world_index.end(), w);
-    if (at != again.world_index.end()) group.push_back(static_cast<int>(at - again.world_index.begin()));
+    const auto j = observed_index(again, seen.world_index.at(static_cast<std::size_t>(k)));
+    if (j) group.push_back(static_cast<int>(*j));
   }
   if (group.empty()) return std::nullopt;
   planner::Plan plan = planner::plan_grasps(again.scene, {group}, options);
