@@ -410,7 +410,7 @@ TEST(GroupFusion, AnObjectWithoutAPolygonIsNamed) {
     fuse_group(objects, {}, {}, {0.003, 3.0}, 0.001);
     FAIL() << "no error";
   } catch (const PlanFormatError& e) {
-    EXPECT_STREQ(e.what(), "/objects/1/polygon: not a polygon");
+    EXPECT_STREQ(e.what(), "/objects/1/polygon: missing");
   }
 }
 

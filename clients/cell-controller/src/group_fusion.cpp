@@ -5,33 +5,14 @@
 
 namespace pushmog::cell {
 
-namespace {
-
-planner::ConvexPolygon polygon_of(const nlohmann::json& object, std::size_t index) {
-  const std::string pointer = "/objects/" + std::to_string(index) + "/polygon";
-  if (!object.is_object() || !object.contains("polygon") || !object["polygon"].is_array()) {
-    throw PlanFormatError(pointer + ": not a polygon");
-  }
-  std::vector<planner::Vec2> vertices;
-  for (const nlohmann::json& v : object["polygon"]) {
-    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-      throw PlanFormatError(pointer + ": not an array of [x, y]");
-    }
-    vertices.push_back({v[0].get<double>(), v[1].get<double>()});
-  }
-  if (vertices.size() < 3) throw PlanFormatError(pointer + ": fewer than 3 vertices");
-  return planner::ConvexPolygon::from_points(vertices);
-}
-
-}  // namespace
-
 GroupFusion fuse_group(nlohmann::json& objects, const GroupMatch& match, const std::vector<PredictedObject>& group,
                        const planner::FusionParams& camera, double prediction_sigma) {
   if (!objects.is_array()) throw PlanFormatError("/objects: not an array");
   planner::Scene seen;
   std::vector<std::optional<planner::PositionPrior>> priors(objects.size());
   for (std::size_t k = 0; k < objects.size(); ++k) {
-    seen.objects.push_back({objects[k].value("id", std::string()), polygon_of(objects[k], k), 0.0});
+    seen.objects.push_back(
+        {objects[k].value("id", std::string()), read_footprint(objects[k], "/objects/" + std::to_string(k)), 0.0});
   }
   for (const FoundObject& f : match.found) {
     const auto member = std::find_if(group.begin(), group.end(), [&](const PredictedObject& p) { return p.id == f.id; });

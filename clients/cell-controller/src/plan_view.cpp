@@ -36,14 +36,7 @@ std::string text(const json& node, const std::string& key, const std::string& po
 }
 
 SeenObject read_object(const json& o, const std::string& pointer) {
-  const json& polygon = at(o, "polygon", pointer);
-  if (!polygon.is_array() || polygon.empty()) throw PlanFormatError(pointer + "/polygon: not a polygon");
-  std::vector<planner::Vec2> vertices;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    vertices.push_back(point(polygon[i], pointer + "/polygon/" + std::to_string(i)));
-  }
-  if (vertices.size() < 3) throw PlanFormatError(pointer + "/polygon: fewer than 3 vertices");
-  return {text(o, "id", pointer), planner::ConvexPolygon::from_points(vertices).centroid(), number(o, "height", pointer)};
+  return {text(o, "id", pointer), read_footprint(o, pointer).centroid(), number(o, "height", pointer)};
 }
 
 PlanStep read_step(const json& s, const std::string& pointer) {
@@ -80,6 +73,17 @@ PlanStep read_step(const json& s, const std::string& pointer) {
 }
 
 }  // namespace
+
+planner::ConvexPolygon read_footprint(const json& object, const std::string& pointer) {
+  const json& polygon = at(object, "polygon", pointer);
+  if (!polygon.is_array() || polygon.empty()) throw PlanFormatError(pointer + "/polygon: not a polygon");
+  std::vector<planner::Vec2> vertices;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    vertices.push_back(point(polygon[i], pointer + "/polygon/" + std::to_string(i)));
+  }
+  if (vertices.size() < 3) throw PlanFormatError(pointer + "/polygon: fewer than 3 vertices");
+  return planner::ConvexPolygon::from_points(vertices);
+}
 
 const SeenObject& PlanView::object(const std::string& id) const {
   const auto it = std::find_if(objects.begin(), objects.end(), [&](const SeenObject& o) { return o.id == id; });

@@ -66,5 +66,7 @@ struct PlanView {
 PlanView read_plan(const nlohmann::json& answer, const nlohmann::json& objects);
 // The object array alone (a table seen again). Throws PlanFormatError.
 std::vector<SeenObject> read_objects(const nlohmann::json& objects);
+// An object's `polygon` (`pointer` names the object, "/objects/3"). Throws PlanFormatError.
+planner::ConvexPolygon read_footprint(const nlohmann::json& object, const std::string& pointer);
 
 }  // namespace pushmog::cell
